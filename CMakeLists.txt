@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(quadmc VERSION 0.1.0 DESCRIPTION "Monte Carlo batch study engine for quadrotor flight dynamics"
+        LANGUAGES C CXX)
+
+option(QUADMC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(QUADMC_BUILD_BENCH "Build the benchmark programs in bench/" ON)
+option(QUADMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(QUADMC_NATIVE "Tune for this machine's CPU (-march=native); breaks bit-for-bit portability" OFF)
+option(QUADMC_WERROR "Treat warnings as errors on project targets" ON)
+
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(CLI11 REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+# Git commit for the results files' provenance (OpenMC-style self-describing output).
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE QUADMC_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT QUADMC_GIT_COMMIT)
+  set(QUADMC_GIT_COMMIT "unknown")
+endif()
+
+# Flags for project targets only (never global).
+add_library(quadmc_options INTERFACE)
+target_compile_features(quadmc_options INTERFACE cxx_std_20)
+target_compile_options(quadmc_options INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${QUADMC_WERROR}>:-Werror>
+                       # Bit-for-bit reproducibility: no FMA contraction, no fast-math.
+                       -ffp-contract=off
+                       $<$<BOOL:${QUADMC_NATIVE}>:-march=native>)
+if(QUADMC_SANITIZE)
+  target_compile_options(quadmc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+                         -fno-sanitize-recover=all)
+  target_link_options(quadmc_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+add_subdirectory(engine)
+
+if(QUADMC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(QUADMC_BUILD_BENCH AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

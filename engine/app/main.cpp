@@ -1,0 +1,20 @@
+// quadmc command line: a thin layer over the engine library (OpenMC's src/main.cpp).
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"quadmc: Monte Carlo batch studies of quadrotor flight dynamics", "quadmc"};
+  app.require_subcommand(1);
+  quadmc::app::add_version_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : quadmc::app::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "quadmc: " << e.what() << "\n";
+    return quadmc::app::kExitBadInput;
+  }
+  return 0;
+}

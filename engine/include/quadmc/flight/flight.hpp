@@ -1,0 +1,75 @@
+#pragma once
+// One closed-loop flight: controller at its rate (zero-order hold), integrator steps, ground
+// contact, divergence detection, and observers notified at every integrator step.
+// A flight is a pure function of (config, factors, turbulence stream seed); nothing is shared.
+
+#include <Eigen/Core>
+#include <span>
+#include <string>
+
+#include "quadmc/config/params.hpp"
+#include "quadmc/model/state.hpp"
+#include "quadmc/random/stream.hpp"
+
+namespace quadmc::flight {
+
+enum class Status : int {
+  ok = 0,             // flew the whole scenario
+  diverged = 1,       // non-finite or unbounded state
+  tilt_exceeded = 2,  // tilt of the rotor axis beyond 90 degrees
+  crashed = 3,        // touched the ground after lift-off
+  timeout = 4,        // wall-time limit passed (set by the runner's limit)
+  error = 5,          // an exception inside the flight (message says which)
+};
+inline constexpr const char* kStatusNames[] = {"ok",      "diverged", "tilt_exceeded",
+                                               "crashed", "timeout",  "error"};
+
+// Everything an observer may want at one instant (after the step that ends at t).
+struct StepSample {
+  double t = 0.0;                                               // s
+  const model::StateVector* state = nullptr;                    // full state at t
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();           // inertial, m
+  Eigen::Vector3d velocity_body = Eigen::Vector3d::Zero();      // m/s
+  Eigen::Vector3d velocity_inertial = Eigen::Vector3d::Zero();  // m/s
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();              // gamma, theta, psi [rad]
+  Eigen::Vector3d omega_body = Eigen::Vector3d::Zero();         // rad/s
+  RotorArray rotor_speed{};                                     // rad/s
+  RotorArray rotor_speed_cmd{};                                 // rad/s, held command
+  RotorArray motor_current{};                                   // A
+  RotorArray motor_voltage{};                                   // V
+  Eigen::Vector3d wind_inertial = Eigen::Vector3d::Zero();      // m/s
+  Eigen::Vector3d desired_velocity = Eigen::Vector3d::Zero();   // inertial, m/s
+  bool maneuvering = false;                                     // t >= scenario.maneuver_start
+  int voltage_saturated = 0;  // how many motors are at a voltage limit
+};
+
+struct Outcome {
+  Status status = Status::ok;
+  double end_time = 0.0;  // s: scenario end, or the time the flight failed
+  long steps = 0;         // integrator steps taken
+  std::string message;    // empty when ok
+};
+
+class Observer {
+ public:
+  virtual ~Observer() = default;
+  virtual void on_start(const StepSample& initial) { (void)initial; }
+  virtual void on_step(const StepSample& s) = 0;
+  virtual void on_finish(const Outcome& outcome) { (void)outcome; }
+};
+
+struct Limits {
+  double max_speed = 100.0;   // m/s: faster counts as diverged
+  double max_rate = 100.0;    // rad/s
+  double max_distance = 1e4;  // m
+  // Called every `check_every` steps; returns true to stop with Status::timeout.
+  bool (*should_stop)(void* ctx) = nullptr;
+  void* stop_ctx = nullptr;
+  int check_every = 1000;
+};
+
+// Fly one flight. `turbulence` may be null when the config has turbulence off.
+Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* turbulence,
+            std::span<Observer* const> observers, const Limits& limits = {});
+
+}  // namespace quadmc::flight

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per folder under tests/engine (mirroring engine/src/<module>), so a module's
+# tests build and link against that module only.
+file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*)
+foreach(dir ${test_dirs})
+  if(NOT IS_DIRECTORY ${dir})
+    continue()
+  endif()
+  get_filename_component(module ${dir} NAME)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${dir}/*_test.cpp)
+  if(NOT srcs)
+    continue()
+  endif()
+  set(target test_${module})
+  add_executable(${target} ${srcs})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE quadmc::${module} GTest::gtest_main GTest::gmock quadmc_options)
+  target_compile_definitions(${target} PRIVATE
+    QUADMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    QUADMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${module}")
+endforeach()
