@@ -108,8 +108,11 @@ struct Controller {
   bool derive_gains = true;  // true: gains below are replaced by pole placement
   // Closed-loop poles (rad/s, negative real parts) used when derive_gains is true.
   std::array<double, 3> horizontal_poles{-2.0, -3.0, -4.0};
-  std::array<double, 2> vertical_poles{-2.0, -3.0};
-  std::array<double, 2> altitude_poles{-1.5, -2.0};
+  // Vertical velocity loop: dw -> V_y is a single integrator, so it is a P loop with one pole
+  // (docs/controller.md: derivative terms on a single integrator are unrealisable at the rate).
+  double vertical_pole = -5.0;
+  // Both poles of the hover altitude cascade (altitude PD around the closed vertical loop).
+  std::array<double, 2> altitude_poles{-3.0, -4.0};
   std::array<double, 2> yaw_poles{-2.0, -3.0};
   PDD2Gains altitude;                            // PD: y error -> desired V_y (hover phase)
   PDD2Gains velocity_x, velocity_y, velocity_z;  // PDD2 on inertial velocity error
@@ -117,6 +120,9 @@ struct Controller {
   double max_climb_rate = 2.0;                   // m/s, limit of the altitude loop's output
   double max_differential = 60.0;                // rad/s, limit of dw_x, dw_z and the yaw split
   double max_rotor_speed = 600.0;                // rad/s, limit of each w_dk
+  // Divide the collective by sqrt(cos(theta) cos(gamma)) so the vertical thrust component does
+  // not drop when the vehicle tilts (ours, docs/controller.md).
+  bool tilt_compensation = true;
 };
 
 enum class IntegratorKind { rk4, dopri5 };
