@@ -1,0 +1,43 @@
+#pragma once
+// Attitude conventions, MODEL.md section 1. Euler angles eta = [gamma, theta, psi] are roll about
+// body X, pitch about body Z, yaw about body Y (Yg up), and the body -> inertial rotation is
+// R_t = R_y(psi) R_z(theta) R_x(gamma) (eq 2). The state carries a unit quaternion q with
+// R(q) = R_t (no gimbal lock); Euler angles are only computed for outputs.
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "quadmc/model/state.hpp"
+
+namespace quadmc::model {
+
+// Elementary rotations of MODEL.md section 1.
+Eigen::Matrix3d rot_x(double a);
+Eigen::Matrix3d rot_y(double a);
+Eigen::Matrix3d rot_z(double a);
+
+// R_t = R_y(psi) R_z(theta) R_x(gamma); euler = [gamma, theta, psi].
+Eigen::Matrix3d rotation_from_euler(const Eigen::Vector3d& euler);
+Eigen::Quaterniond quaternion_from_euler(const Eigen::Vector3d& euler);
+
+// Inverse of rotation_from_euler: theta = asin(R(1,0)) in [-pi/2, pi/2],
+// gamma = atan2(-R(1,2), R(1,1)), psi = atan2(-R(2,0), R(0,0)).
+Eigen::Vector3d euler_from_rotation(const Eigen::Matrix3d& R);
+Eigen::Vector3d euler_from_quaternion(const Eigen::Quaterniond& q);
+
+// Body -> inertial rotation of the state's (possibly slightly non-unit) quaternion.
+Eigen::Matrix3d rotation_of(const StateVector& x);
+
+// Quaternion kinematics q_dot = 0.5 q (x) [0, Omega] (Omega in body axes), returned as
+// [qw, qx, qy, qz] to match the state layout.
+Eigen::Vector4d quaternion_derivative(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega);
+
+// Euler angle rates for this rotation order (MODEL.md section 1), for cross-checks; singular at
+// theta = +-pi/2, which is why the state uses a quaternion.
+Eigen::Vector3d euler_rates(const Eigen::Vector3d& euler, const Eigen::Vector3d& omega);
+
+// Rescale the state's quaternion to unit norm and pick qw >= 0. Called by model::step after
+// every integrator step (RK4 does not preserve |q| exactly).
+void normalize_attitude(StateVector& x);
+
+}  // namespace quadmc::model

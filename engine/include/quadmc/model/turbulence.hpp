@@ -1,0 +1,54 @@
+#pragma once
+// Variable wind component V_v (ours, MODEL.md section 5): seeded Dryden turbulence,
+// MIL-F-8785C low altitude (h < 1000 ft), h in feet:
+//   L_w = h,  L_u = L_v = h / (0.177 + 0.000823 h)^1.2,
+//   sigma_w = 0.1 W20,  sigma_u = sigma_v = sigma_w / (0.177 + 0.000823 h)^0.4,
+// with h floored at min_altitude (and capped at 1000 ft, the model's range) and the airspeed
+// floored at min_airspeed, so hover is defined. Time constants tau = L / V.
+//   u (longitudinal, along the mean wind direction) and v (lateral, horizontal): first-order
+//     filters (Dryden u form), exact discretisation u' = a u + sqrt(1 - a^2) n, a = exp(-dt/tau);
+//     autocorrelation sigma^2 exp(-|s|/tau).
+//   w (vertical, along Yg): the second-order Dryden form (1 + sqrt(3) tau s)/(1 + tau s)^2,
+//     exactly discretised (2 states); autocorrelation sigma^2 (1 - |s|/(2 tau)) exp(-|s|/tau).
+// The state is kept in unit-variance coordinates, so a change of altitude or airspeed rescales the
+// output without a transient. Each step draws exactly kNormalsPerStep normals (common random
+// numbers: every variant of a sample sees the same noise).
+
+#include <Eigen/Core>
+
+#include "quadmc/config/params.hpp"
+#include "quadmc/random/stream.hpp"
+
+namespace quadmc::model::turbulence {
+
+inline constexpr int kNormalsPerStep = 4;
+
+struct State {
+  double u = 0.0;   // longitudinal, unit variance
+  double v = 0.0;   // lateral, unit variance
+  double w1 = 0.0;  // vertical filter states (scaled: stationary covariance [[1/4,1/4],[1/4,1/2]])
+  double w2 = 0.0;
+};
+
+// Dryden scales at one altitude and airspeed.
+struct Scales {
+  double sigma_u = 0.0, sigma_v = 0.0, sigma_w = 0.0;  // m/s
+  double tau_u = 0.0, tau_v = 0.0, tau_w = 0.0;        // s (L / V)
+};
+Scales scales(const Turbulence& p, double altitude, double airspeed);
+
+// A state drawn from the stationary distribution (draws kNormalsPerStep normals).
+State stationary_start(random::Stream& rng);
+
+// Advance by dt at the given altitude [m] and airspeed [m/s]; draws kNormalsPerStep normals.
+State step(const State& s, const Turbulence& p, double dt, double altitude, double airspeed,
+           random::Stream& rng);
+
+// Turbulent velocity [u, v, w] along (longitudinal, lateral, vertical) [m/s].
+Eigen::Vector3d components(const State& s, const Turbulence& p, double altitude, double airspeed);
+
+// The same in the inertial frame: u along e_w = [cos psi_w, 0, -sin psi_w], v along
+// e_lat = [-sin psi_w, 0, -cos psi_w] = e_y x e_w, w along Yg.
+Eigen::Vector3d inertial(const State& s, const Wind& wind, double altitude, double airspeed);
+
+}  // namespace quadmc::model::turbulence

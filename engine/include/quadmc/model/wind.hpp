@@ -1,0 +1,39 @@
+#pragma once
+// Systematic wind, MODEL.md section 5 and section 3 (eq 10-12, 18-19).
+// Gusts (eq 18): before the first step the speed is V_w0; during step (t0, Vm, d) it moves from
+// the speed before the step, V0, along V0 + (Vm - V0)/2 (1 - cos(pi (t - t0)/d)); after it, it
+// holds Vm until the next step. Steps are taken in order of start time (non-decreasing); the
+// speed is clipped to [0, max_speed] and each step starts from the clipped speed.
+// Altitude profile (eq 19): V(t, y) = V_gust(t) (max(y, 0)/y0)^p.
+// Direction e_w = [cos psi_w, 0, -sin psi_w] (horizontal, measured like yaw).
+// Force: F = A_q S_e |v|^2 v/|v| (inertial), with S_e = beta pi r^2 c + alpha pi r h sqrt(1 - c^2),
+// c = |n . v/|v||, n = R_t e_y the rotor axis. The caller rotates it into the body by R_t^T.
+
+#include <Eigen/Core>
+
+#include "quadmc/config/params.hpp"
+
+namespace quadmc::model {
+
+// Gust speed V_gust(t) of eq (18) [m/s].
+double gust_speed(const Wind& w, double t);
+
+// Altitude factor of eq (19): (max(y, 0)/y0)^p, 0 at y <= 0.
+double profile_factor(const Wind& w, double y);
+
+// Mean wind direction e_w (inertial, unit, horizontal).
+Eigen::Vector3d wind_direction(const Wind& w);
+
+// Mean wind velocity at time t and altitude y: gust * profile * e_w [m/s], inertial.
+Eigen::Vector3d mean_wind(const Wind& w, double t, double y);
+
+// Effective area S_e for a unit wind direction e and rotor axis n (both inertial) [m^2].
+double effective_area(const Vehicle& v, const Eigen::Vector3d& rotor_axis,
+                      const Eigen::Vector3d& wind_dir);
+
+// Wind force in the inertial frame for total wind velocity v_wind and rotor axis n [N].
+Eigen::Vector3d wind_force_inertial(const Vehicle& v, const Wind& w,
+                                    const Eigen::Vector3d& rotor_axis,
+                                    const Eigen::Vector3d& v_wind);
+
+}  // namespace quadmc::model

@@ -1,0 +1,101 @@
+#include "quadmc/model/turbulence.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace quadmc::model::turbulence {
+namespace {
+
+constexpr double kFoot = 0.3048;           // m
+constexpr double kMaxAltitudeFt = 1000.0;  // upper end of the low-altitude model
+const double kSqrt3 = std::sqrt(3.0);
+
+// I_n(x) = integral_0^x s^n exp(-2 s) ds for n = 0, 1, 2: the discrete noise covariance of the
+// second-order filter in its scaled coordinates. Series for small x (the closed forms cancel
+// catastrophically when dt << tau, the usual case), closed forms otherwise.
+void moment_integrals(double x, double& i0, double& i1, double& i2) {
+  if (x < 0.5) {
+    // s^n e^{-2s} = sum_k (-2)^k s^{n+k}/k!  =>  I_n = sum_k (-2)^k x^{n+k+1} / (k! (n+k+1)).
+    double term = 1.0;  // (-2x)^k / k!
+    i0 = i1 = i2 = 0.0;
+    for (int k = 0; k < 40; ++k) {
+      i0 += term * x / (k + 1);
+      i1 += term * x * x / (k + 2);
+      i2 += term * x * x * x / (k + 3);
+      term *= -2.0 * x / (k + 1);
+      if (std::abs(term) < 1e-18) break;
+    }
+    return;
+  }
+  const double e = std::exp(-2.0 * x);
+  i0 = (1.0 - e) / 2.0;
+  i1 = (1.0 - e * (1.0 + 2.0 * x)) / 4.0;
+  i2 = (2.0 - e * (2.0 + 4.0 * x + 4.0 * x * x)) / 8.0;
+}
+
+}  // namespace
+
+Scales scales(const Turbulence& p, double altitude, double airspeed) {
+  const double h_ft = std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
+  const double V = std::max(airspeed, p.min_airspeed);
+  const double k = 0.177 + 0.000823 * h_ft;
+  const double Lw = h_ft * kFoot;
+  const double Luv = h_ft / std::pow(k, 1.2) * kFoot;
+  Scales s;
+  s.sigma_w = 0.1 * p.w20;
+  s.sigma_u = s.sigma_v = s.sigma_w / std::pow(k, 0.4);
+  s.tau_u = s.tau_v = Luv / V;
+  s.tau_w = Lw / V;
+  return s;
+}
+
+State stationary_start(random::Stream& rng) {
+  State s;
+  s.u = rng.normal();
+  s.v = rng.normal();
+  // Cholesky of [[1/4, 1/4], [1/4, 1/2]] = [[1/2, 0], [1/2, 1/2]].
+  const double n1 = rng.normal(), n2 = rng.normal();
+  s.w1 = 0.5 * n1;
+  s.w2 = 0.5 * n1 + 0.5 * n2;
+  return s;
+}
+
+State step(const State& s, const Turbulence& p, double dt, double altitude, double airspeed,
+           random::Stream& rng) {
+  const Scales sc = scales(p, altitude, airspeed);
+  // Always draw the same number of normals, in the same order.
+  const double nu = rng.normal(), nv = rng.normal(), n1 = rng.normal(), n2 = rng.normal();
+  State o;
+  // First order: exact OU update; sqrt(1 - a^2) via expm1 for accuracy at dt << tau.
+  const double au = std::exp(-dt / sc.tau_u), av = std::exp(-dt / sc.tau_v);
+  o.u = au * s.u + std::sqrt(-std::expm1(-2.0 * dt / sc.tau_u)) * nu;
+  o.v = av * s.v + std::sqrt(-std::expm1(-2.0 * dt / sc.tau_v)) * nv;
+  // Second order, scaled coordinates y1 = p^{3/2} x1, y2 = p^{1/2} x2 of x' = [[-p,1],[0,-p]] x +
+  // [0,1] xi (p = 1/tau, unit white noise): transition e^{-x} [[1, x], [0, 1]] with x = dt p and
+  // noise covariance [[I2, I1], [I1, I0]](x); output (1 - sqrt3) y1 + sqrt3 y2 has unit variance.
+  const double x = dt / sc.tau_w;
+  const double a = std::exp(-x);
+  double i0, i1, i2;
+  moment_integrals(x, i0, i1, i2);
+  const double l11 = std::sqrt(i2);
+  const double l21 = i1 / l11;
+  const double l22 = std::sqrt(std::max(i0 - l21 * l21, 0.0));
+  o.w1 = a * (s.w1 + x * s.w2) + l11 * n1;
+  o.w2 = a * s.w2 + l21 * n1 + l22 * n2;
+  return o;
+}
+
+Eigen::Vector3d components(const State& s, const Turbulence& p, double altitude, double airspeed) {
+  const Scales sc = scales(p, altitude, airspeed);
+  return {sc.sigma_u * s.u, sc.sigma_v * s.v, sc.sigma_w * ((1.0 - kSqrt3) * s.w1 + kSqrt3 * s.w2)};
+}
+
+Eigen::Vector3d inertial(const State& s, const Wind& wind, double altitude, double airspeed) {
+  const Eigen::Vector3d c = components(s, wind.turbulence, altitude, airspeed);
+  const double cp = std::cos(wind.direction), sp = std::sin(wind.direction);
+  const Eigen::Vector3d e_long{cp, 0.0, -sp};
+  const Eigen::Vector3d e_lat{-sp, 0.0, -cp};
+  return c[0] * e_long + c[1] * e_lat + c[2] * Eigen::Vector3d::UnitY();
+}
+
+}  // namespace quadmc::model::turbulence
