@@ -1,0 +1,143 @@
+"""Run every analysis of the report on one results file; the output is plain data that the
+tables, figures and HTML render (so a notebook can use it too)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+import numpy as np
+
+from . import io as rio
+from . import paper
+from . import statistics as st
+from . import wind
+
+
+@dataclass
+class Analysis:
+    res: "rio.Results"
+    pairing: "st.Pairing"
+    design: "st.Design"
+    reference: Optional[int]
+    effects: List["st.EffectRow"]
+    shares: Dict[str, Dict[str, float]]  # metric -> term -> share of variance
+    used_samples: Dict[str, int]  # metric -> samples in its paired analysis
+    sensitivity_method: Optional[str]  # "sobol" | "spearman" | None
+    sensitivity: List[dict]
+    table1: Optional["paper.Table1"]
+    inertia: List["paper.InertiaComparison"]
+    wind_spec: "wind.WindSpec"
+    wind_check: Optional[dict]
+    trajectory_sample: Optional[int]
+    settings: dict
+    notes: List[str] = field(default_factory=list)
+
+
+def _per_sample_params(res: "rio.Results"):
+    """(sample ids ascending, samples x params matrix, param names) from each sample's first run."""
+    samples, first = np.unique(res.sample_id, return_index=True)
+    names = sorted(res.params)
+    p = np.stack([res.params[n][first] for n in names], axis=1) if names else \
+        np.zeros((samples.size, 0))
+    return samples, p, names
+
+
+def _sensitivity(res, pairing, level, n_boot, seed, notes):
+    if not res.params:
+        return None, []
+    samples, p, names = _per_sample_params(res)
+    sampling = res.study.get("sampling", {}) if isinstance(res.study, dict) else {}
+    wants_saltelli = isinstance(sampling, dict) and "saltelli" in {
+        str(v) for v in sampling.values() if isinstance(v, str)}
+    contiguous = samples.size and np.array_equal(samples, np.arange(samples.size))
+    layout = st.detect_saltelli(p) if (wants_saltelli and contiguous) else None
+    if wants_saltelli and layout is None:
+        notes.append("The study asks for the saltelli design but the sampled parameters do not "
+                      "have the documented A, B, AB_i row order (grid parameters, or a missing "
+                      "sample); rank correlations are reported instead of Sobol indices.")
+    rows = []
+    for v, vname in enumerate(res.variant_names):
+        for metric in sorted(res.metrics):
+            y_kept = pairing.table(res, res.metrics[metric])[:, v]
+            y = np.full(samples.size, np.nan)
+            y[np.searchsorted(samples, pairing.samples)] = y_kept
+            if layout is not None:
+                n, k = layout.n_base, len(names)
+                blocks = y[: (k + 2) * n].reshape(k + 2, n)
+                ok = np.all(np.isfinite(blocks), axis=0)
+                if ok.sum() < 4 or np.var(blocks[:2, ok]) == 0:
+                    continue
+                out = st.sobol_indices(blocks[0, ok], blocks[1, ok], blocks[2:, ok], n_boot,
+                                       seed, level)
+                for i, col in enumerate(layout.order):
+                    rows.append({"variant": vname, "metric": metric, "parameter": names[col],
+                                 "pointer": res.param_pointers.get(names[col], ""),
+                                 "method": "sobol", "n_base": int(ok.sum()),
+                                 **{key: float(val[i]) for key, val in out.items()}})
+            else:
+                for col, pname in enumerate(names):
+                    rho, pv, lo, hi, n = st.spearman_with_ci(p[:, col], y, level)
+                    if not np.isfinite(rho):
+                        continue
+                    rows.append({"variant": vname, "metric": metric, "parameter": pname,
+                                 "pointer": res.param_pointers.get(pname, ""),
+                                 "method": "spearman", "rho": rho, "rho_low": lo,
+                                 "rho_high": hi, "p_value": pv, "n": n})
+    method = "sobol" if layout is not None else "spearman"
+    key = "ST" if method == "sobol" else "rho"
+    rows.sort(key=lambda r: (r["variant"], r["metric"], -abs(r[key])))
+    return method, rows
+
+
+def _trajectory_sample(res) -> Optional[int]:
+    return min(res.trajectories) if res.trajectories else None
+
+
+def _wind_check(res, spec, sample):
+    if sample is None:
+        return None
+    for vname, signals in res.trajectories[sample].items():
+        f = res.variant_factors()[res.variant_names.index(vname)] \
+            if vname in res.variant_names else {}
+        if not f.get("wind") or not {"t", "position", "wind_inertial"} <= set(signals):
+            continue
+        out = wind.check_stored_wind(signals["t"], signals["position"],
+                                     signals["wind_inertial"], spec)
+        if out is not None:
+            return {"variant": vname, "sample": sample, "max_abs_diff": out[0], "points": out[1]}
+    return None
+
+
+def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = st.DEFAULT_SEED,
+            level: float = st.DEFAULT_LEVEL) -> Analysis:
+    notes: List[str] = []
+    pairing = st.pair_by_sample(res)
+    design = st.design_of(res.variant_factors())
+    reference = res.reference_variant()
+    if not design.full_factorial:
+        notes.append("The variants are not a full 2^k factorial of the toggles, so factor "
+                     "effects are reported as each variant minus the reference variant "
+                     f"({res.variant_names[reference] if reference is not None else 'none'}), "
+                     "paired by sample.")
+    effects, shares, used = [], {}, {}
+    for metric in sorted(res.metrics):
+        y = pairing.table(res, res.metrics[metric])
+        rows, sh, n = st.factor_effects(y, design, reference, metric,
+                                        res.metric_units.get(metric, ""), res.variant_names,
+                                        n_boot, seed, level)
+        used[metric] = n
+        if n == 0:
+            notes.append(f"Metric {metric}: no sample has finite values in every variant; "
+                         "not analysed.")
+            continue
+        effects.extend(rows)
+        shares[metric] = sh
+    method, sens = _sensitivity(res, pairing, level, n_boot, seed, notes)
+    spec = wind.wind_spec(res.study)
+    sample = _trajectory_sample(res)
+    check = _wind_check(res, spec, sample)
+    return Analysis(res, pairing, design, reference, effects, shares, used, method, sens,
+                    paper.table1(res, pairing, n_boot, seed), paper.inertia_comparison(res, pairing),
+                    spec, check, sample, {"bootstrap": n_boot, "seed": seed, "level": level},
+                    notes)

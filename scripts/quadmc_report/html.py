@@ -1,0 +1,63 @@
+"""Self-contained HTML rendering of the report sections: images embedded as base64 data URIs,
+inline CSS, no scripts, so report.html opens from disk in any browser with no server."""
+
+from __future__ import annotations
+
+import base64
+import html as _html
+import re
+from typing import Dict
+
+from .tables import fmt
+
+CSS = """
+body { font-family: sans-serif; margin: 2em auto; max-width: 1150px; color: #222; }
+h1 { border-bottom: 2px solid #444; } h2 { border-bottom: 1px solid #aaa; margin-top: 1.6em; }
+table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.85em; }
+th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: right; }
+th { background: #eee; } td:first-child, th:first-child { text-align: left; }
+img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
+nav a { margin-right: 1em; }
+"""
+
+
+def _inline(text: str) -> str:
+    """Escape, then render the Markdown **bold** and `code` used in the section texts."""
+    text = _html.escape(text)
+    text = re.sub(r"\*\*(.+?)\*\*", r"<b>\1</b>", text)
+    return re.sub(r"`(.+?)`", r"<code>\1</code>", text)
+
+
+def _table(header, rows) -> str:
+    head = "".join(f"<th>{_html.escape(str(h))}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{_html.escape(fmt(v))}</td>" for v in r) + "</tr>"
+                   for r in rows)
+    return f"<table><tr>{head}</tr>{body}</table>"
+
+
+def _image(path: str, alt: str) -> str:
+    with open(path, "rb") as f:
+        data = base64.b64encode(f.read()).decode("ascii")
+    return f'<img alt="{_html.escape(alt)}" src="data:image/png;base64,{data}">'
+
+
+def render(sections, figures: Dict[str, str]) -> str:
+    parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+             f"<title>{_html.escape(sections[0][0])}</title><style>{CSS}</style></head><body>"]
+    nav = " ".join(f'<a href="#s{i}">{_html.escape(t)}</a>' for i, (t, _) in enumerate(sections))
+    for i, (title, blocks) in enumerate(sections):
+        tag = "h1" if i == 0 else "h2"
+        parts.append(f'<{tag} id="s{i}">{_html.escape(title)}</{tag}>')
+        if i == 0:
+            parts.append(f"<nav>{nav}</nav>")
+        for b in blocks:
+            if b[0] == "p":
+                parts.append(f"<p>{_inline(b[1])}</p>")
+            elif b[0] == "h3":
+                parts.append(f"<h3>{_inline(b[1])}</h3>")
+            elif b[0] == "table":
+                parts.append(_table(b[1], b[2]))
+            elif b[0] == "img":
+                parts.append(_image(figures[b[1]], b[1]))
+    parts.append("</body></html>")
+    return "\n".join(parts)

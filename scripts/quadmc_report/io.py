@@ -1,0 +1,244 @@
+"""Read a quadmc results file (HDF5, layout in schemas/results.md) into plain numpy arrays.
+
+The reader refuses files that do not say they are quadmc results, and versions it does not know
+(OpenMC's rule: a reader never guesses at a layout it was not written for).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from typing import Dict, List, Optional
+
+import h5py
+import numpy as np
+
+FORMAT_NAME = "quadmc-results"
+SUPPORTED_VERSIONS = (1,)
+TOGGLES = ("gyro", "centripetal", "drag", "wind", "rotor_inertia")
+STATUS_OK = 0
+
+
+class FormatError(ValueError):
+    """The file is not a quadmc results file this reader understands."""
+
+
+def _text(value) -> str:
+    if isinstance(value, bytes):
+        return value.decode("utf-8")
+    if isinstance(value, np.ndarray) and value.shape == ():
+        return _text(value[()])
+    if isinstance(value, np.generic):
+        return _text(value.item())
+    return str(value)
+
+
+def _strings(dataset) -> List[str]:
+    data = dataset[()]
+    if np.ndim(data) == 0:
+        return [_text(data)]
+    return [_text(v) for v in data]
+
+
+def _status_names(ds) -> Dict[int, str]:
+    """Status code -> name, from an HDF5 enum type or a names attribute (index = code)."""
+    enum = h5py.check_enum_dtype(ds.dtype)
+    if enum:
+        return {int(v): k for k, v in enum.items()}
+    for key in ("names", "status_names", "enum"):
+        if key in ds.attrs:
+            raw = ds.attrs[key]
+            if isinstance(raw, (str, bytes)):
+                text = _text(raw)
+                try:
+                    parsed = json.loads(text)
+                except json.JSONDecodeError:
+                    parsed = [s.strip() for s in text.split(",")]
+                if isinstance(parsed, dict):
+                    return _names_from_mapping(parsed)
+                return {i: str(n) for i, n in enumerate(parsed)}
+            return {i: _text(n) for i, n in enumerate(np.atleast_1d(raw))}
+    return {STATUS_OK: "ok"}
+
+
+def _names_from_mapping(parsed: dict) -> Dict[int, str]:
+    # Either {"ok": 0, ...} or {"0": "ok", ...}.
+    out = {}
+    for k, v in parsed.items():
+        if isinstance(v, (int, float)):
+            out[int(v)] = str(k)
+        else:
+            out[int(k)] = str(v)
+    return out
+
+
+@dataclass
+class Results:
+    """Everything the report needs from one results file, one entry per run unless noted."""
+
+    path: str
+    attrs: Dict[str, object]
+    study: dict
+    run_id: np.ndarray
+    sample_id: np.ndarray
+    variant_id: np.ndarray
+    status: np.ndarray
+    status_names: Dict[int, str]
+    wall_time_s: np.ndarray
+    message: List[str]
+    variant_names: List[str]
+    factors: Dict[str, np.ndarray]  # toggle -> 0/1 per run
+    params: Dict[str, np.ndarray]  # parameter name -> sampled value per run
+    param_pointers: Dict[str, str]
+    metrics: Dict[str, np.ndarray]  # metric name -> float64 per run
+    metric_units: Dict[str, str]
+    trajectories: Dict[int, Dict[str, Dict[str, np.ndarray]]] = field(default_factory=dict)
+    trajectory_units: Dict[str, str] = field(default_factory=dict)
+
+    @property
+    def n_runs(self) -> int:
+        return int(self.run_id.size)
+
+    @property
+    def n_variants(self) -> int:
+        return len(self.variant_names)
+
+    def variant_factors(self) -> List[Dict[str, int]]:
+        """Factor values of each variant, taken from the per-run /factors rows (the ground truth)."""
+        out = []
+        for v in range(self.n_variants):
+            rows = np.flatnonzero(self.variant_id == v)
+            values = {}
+            for t in TOGGLES:
+                if t in self.factors and rows.size:
+                    values[t] = int(self.factors[t][rows[0]])
+                else:
+                    values[t] = 0
+            out.append(values)
+        return out
+
+    def status_name(self, code: int) -> str:
+        return self.status_names.get(int(code), f"status {int(code)}")
+
+    def reference_variant(self) -> Optional[int]:
+        """Index of the variant the difference metrics (e_rotor*, int_sq_*) are measured against."""
+        factors_spec = self.study.get("factors", {}) if isinstance(self.study, dict) else {}
+        ref = factors_spec.get("reference") if isinstance(factors_spec, dict) else None
+        if isinstance(ref, str) and ref in self.variant_names:
+            return self.variant_names.index(ref)
+        if isinstance(ref, dict):
+            for v, f in enumerate(self.variant_factors()):
+                if all(int(bool(ref.get(t, False))) == f[t] for t in TOGGLES):
+                    return v
+        # Default of the study format: all factors off (the paper's simplified model).
+        for v, f in enumerate(self.variant_factors()):
+            if not any(f.values()):
+                return v
+        return None
+
+
+def _read_variant_names(runs, variant_id: np.ndarray) -> List[str]:
+    n = int(variant_id.max()) + 1 if variant_id.size else 0
+    if "variants" not in runs:
+        return [f"variant_{i}" for i in range(n)]
+    obj = runs["variants"]
+    if isinstance(obj, h5py.Group):
+        for key in ("name", "names"):
+            if key in obj:
+                return _strings(obj[key])
+        return [f"variant_{i}" for i in range(n)]
+    if obj.dtype.names:
+        key = "name" if "name" in obj.dtype.names else obj.dtype.names[0]
+        return [_text(v) for v in obj[key]]
+    return _strings(obj)
+
+
+def _read_trajectories(f, out: Results) -> None:
+    if "trajectories" not in f:
+        return
+    for sample_key, sample_group in f["trajectories"].items():
+        if not sample_key.startswith("sample_"):
+            continue
+        k = int(sample_key[len("sample_") :])
+        per_variant = {}
+        for variant, group in sample_group.items():
+            if not isinstance(group, h5py.Group):
+                continue
+            signals = {}
+            for name, ds in group.items():
+                if isinstance(ds, h5py.Dataset):
+                    signals[name] = np.asarray(ds[()], dtype=float)
+                    if "units" in ds.attrs and name not in out.trajectory_units:
+                        out.trajectory_units[name] = _text(ds.attrs["units"])
+            per_variant[variant] = signals
+        out.trajectories[k] = per_variant
+
+
+def check_format(attrs) -> int:
+    """Return the format version, or raise FormatError saying what is wrong."""
+    fmt = _text(attrs["format"]) if "format" in attrs else None
+    if fmt != FORMAT_NAME:
+        raise FormatError(f"not a quadmc results file: root attribute 'format' is {fmt!r}, "
+                          f"expected {FORMAT_NAME!r}")
+    if "format_version" not in attrs:
+        raise FormatError("quadmc results file without a 'format_version' root attribute")
+    version = int(np.asarray(attrs["format_version"]).item())
+    if version not in SUPPORTED_VERSIONS:
+        raise FormatError(f"unsupported results format_version {version}: this report reads "
+                          f"version(s) {', '.join(map(str, SUPPORTED_VERSIONS))}; "
+                          "update scripts/quadmc_report or rerun the study with a matching engine")
+    return version
+
+
+def load(path: str, with_trajectories: bool = True) -> Results:
+    with h5py.File(path, "r") as f:
+        check_format(f.attrs)
+        attrs = {k: (_text(v) if isinstance(v, (bytes, str, np.bytes_)) else
+                     np.asarray(v).item() if np.asarray(v).size == 1 else np.asarray(v))
+                 for k, v in f.attrs.items()}
+        try:
+            study = json.loads(str(attrs.get("study_json", "{}")))
+        except json.JSONDecodeError as exc:
+            raise FormatError(f"root attribute study_json is not valid JSON: {exc}") from exc
+        runs = f["runs"]
+        run_id = np.asarray(runs["run_id"][()], dtype=np.int64)
+        n = run_id.size
+        status_ds = runs["status"]
+        status = np.asarray(status_ds[()]).astype(np.int64)
+        done = np.ones(n, dtype=bool)
+        if "done" in runs:  # a run never flown (interrupted file) is not a failure: drop it
+            done = np.asarray(runs["done"][()]).astype(bool)
+        sample_id = np.asarray(runs["sample_id"][()], dtype=np.int64)
+        variant_id = np.asarray(runs["variant_id"][()], dtype=np.int64)
+        wall = (np.asarray(runs["wall_time_s"][()], dtype=float) if "wall_time_s" in runs
+                else np.full(n, np.nan))
+        message = _strings(runs["message"]) if "message" in runs else [""] * n
+        variant_names = _read_variant_names(runs, variant_id)
+        factors = {}
+        if "factors" in f:
+            for t, ds in f["factors"].items():
+                factors[t] = np.asarray(ds[()]).astype(np.int64)
+        params, pointers = {}, {}
+        if "params" in f:
+            for name, ds in f["params"].items():
+                params[name] = np.asarray(ds[()], dtype=float)
+                pointers[name] = _text(ds.attrs["pointer"]) if "pointer" in ds.attrs else ""
+        metrics, units = {}, {}
+        if "metrics" in f:
+            for name, ds in f["metrics"].items():
+                metrics[name] = np.asarray(ds[()], dtype=float)
+                units[name] = _text(ds.attrs["units"]) if "units" in ds.attrs else ""
+        keep = np.flatnonzero(done)
+        res = Results(
+            path=str(path), attrs=attrs, study=study if isinstance(study, dict) else {},
+            run_id=run_id[keep], sample_id=sample_id[keep], variant_id=variant_id[keep],
+            status=status[keep], status_names=_status_names(status_ds),
+            wall_time_s=wall[keep], message=[message[i] for i in keep],
+            variant_names=variant_names,
+            factors={k: v[keep] for k, v in factors.items()},
+            params={k: v[keep] for k, v in params.items()}, param_pointers=pointers,
+            metrics={k: v[keep] for k, v in metrics.items()}, metric_units=units)
+        res.attrs["runs_not_done"] = int(n - keep.size)
+        if with_trajectories:
+            _read_trajectories(f, res)
+    return res

@@ -1,0 +1,106 @@
+"""Tables of the report: CSV files (effects, variance shares, sensitivity, failures) and the
+same content as lists of rows for the Markdown and HTML renderers."""
+
+from __future__ import annotations
+
+import csv
+import os
+from typing import List, Sequence
+
+import numpy as np
+
+from . import paper
+
+
+def fmt(x, digits: int = 4) -> str:
+    if x is None:
+        return ""
+    if isinstance(x, (int, np.integer)):
+        return str(int(x))
+    if isinstance(x, (float, np.floating)):
+        if not np.isfinite(x):
+            return "nan" if np.isnan(x) else ("inf" if x > 0 else "-inf")
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def write_csv(path: str, header: Sequence[str], rows: List[Sequence]) -> str:
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for r in rows:
+            w.writerow([fmt(v, 10) if isinstance(v, (float, np.floating)) else v for v in r])
+    return path
+
+
+EFFECT_HEADER = ["metric", "units", "term", "kind", "effect", "ci_low", "ci_high", "p_value",
+                 "variance_share", "n_samples", "significant"]
+
+
+def effect_rows(a) -> List[list]:
+    return [[e.metric, e.units, e.term, e.kind, e.effect, e.ci_low, e.ci_high, e.p_value,
+             e.share, e.n_samples, int(e.significant())] for e in a.effects]
+
+
+def share_rows(a) -> List[list]:
+    rows = []
+    for metric in sorted(a.shares):
+        for term, share in sorted(a.shares[metric].items(), key=lambda kv: -np.nan_to_num(kv[1])):
+            rows.append([metric, term, share, a.used_samples.get(metric, 0)])
+    return rows
+
+
+def sensitivity_header(method: str) -> List[str]:
+    base = ["variant", "metric", "parameter", "pointer", "method"]
+    if method == "sobol":
+        return base + ["S1", "S1_low", "S1_high", "ST", "ST_low", "ST_high", "n_base"]
+    return base + ["rho", "rho_low", "rho_high", "p_value", "n"]
+
+
+def sensitivity_rows(a) -> List[list]:
+    header = sensitivity_header(a.sensitivity_method)
+    return [[r.get(h, "") for h in header] for r in a.sensitivity]
+
+
+def failure_rows(a) -> List[list]:
+    res = a.res
+    return [[int(res.run_id[i]), int(res.sample_id[i]), res.variant_names[res.variant_id[i]],
+             res.status_name(res.status[i]), res.message[i]] for i in a.pairing.failed_runs]
+
+
+FAILURE_HEADER = ["run_id", "sample_id", "variant", "status", "message"]
+
+
+def table1_rows(t: "paper.Table1") -> List[list]:
+    rows = []
+    for k in range(4):
+        rows.append([k + 1, t.e1[k], paper.TABLE1_E1_PRINTED[k], t.e2[k],
+                     paper.TABLE1_E2_PRINTED[k], t.e2[k] / t.e1[k] if t.e1[k] else float("nan"),
+                     paper.TABLE1_E2_PRINTED[k] / paper.TABLE1_E1_PRINTED[k]])
+    return rows
+
+
+TABLE1_HEADER = ["rotor", "our e1", "paper e1 (printed)", "our e2", "paper e2 (printed)",
+                 "our e2/e1", "paper e2/e1"]
+
+
+def write_all(a, outdir: str) -> List[str]:
+    written = [write_csv(os.path.join(outdir, "effects.csv"), EFFECT_HEADER, effect_rows(a)),
+               write_csv(os.path.join(outdir, "variance_shares.csv"),
+                         ["metric", "term", "share", "n_samples"], share_rows(a))]
+    if a.sensitivity_method and a.sensitivity:
+        written.append(write_csv(os.path.join(outdir, "sensitivity.csv"),
+                                 sensitivity_header(a.sensitivity_method), sensitivity_rows(a)))
+    written.append(write_csv(os.path.join(outdir, "failures.csv"), FAILURE_HEADER,
+                             failure_rows(a)))
+    if a.table1 is not None:
+        written.append(write_csv(os.path.join(outdir, "table1.csv"), TABLE1_HEADER,
+                                 table1_rows(a.table1)))
+    return written
+
+
+def markdown(header: Sequence[str], rows: List[Sequence], digits: int = 4) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(v, digits).replace("|", "/") for v in r) + " |")
+    return "\n".join(lines)

@@ -1,0 +1,213 @@
+"""Statistics of the report against known answers: a synthetic 2^3 design with known effects,
+the ANOVA shares it implies, and the Sobol indices of the Ishigami function."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from quadmc_report import statistics as st
+
+# Tolerances (each with its reason):
+# effect estimates: 4 standard errors of the paired mean (a 1-in-15000 miss for a correct
+# estimator; the seed is fixed, so this is a bound on estimator bias, not a flaky check).
+SE_BOUND = 4.0
+# variance shares: absolute 0.005; the estimator's sampling sd at n=200 samples x 8 runs is
+# about 0.001 for the dominant share.
+SHARE_TOL = 0.005
+# with random per-sample offsets (sd 0.5) their realised variance over 1000 samples has a relative
+# sd of 4.5 %, which moves every share by up to ~0.01: absolute 0.02.
+BLOCKED_SHARE_TOL = 0.02
+# Sobol indices at N = 2^14 base rows (random design, 3 parameters): absolute 0.03, about three
+# bootstrap standard errors of the noisiest index (S1 of x1).
+SOBOL_N = 2 ** 14
+SOBOL_TOL = 0.03
+
+TOGGLES = ("gyro", "centripetal", "drag")
+
+
+def design3():
+    combos = list(itertools.product([0, 1], repeat=3))
+    return st.design_of([dict(zip(TOGGLES, c)) for c in combos]), np.array(combos)
+
+
+def synthetic_y(n=200, sigma=0.1, sample_sd=0.0, seed=11):
+    """y = 2a + 0.5b + 0.1ab + noise in a 2^3 design (a = gyro, b = centripetal, c = drag)."""
+    design, x = design3()
+    rng = np.random.Generator(np.random.PCG64(seed))
+    a, b = x[:, 0], x[:, 1]
+    y = 2 * a + 0.5 * b + 0.1 * a * b + rng.normal(0, sigma, (n, 8))
+    y += rng.normal(0, sample_sd, (n, 1)) if sample_sd else 0
+    return design, x, y
+
+
+def test_design_detection():
+    design, _ = design3()
+    assert design.full_factorial and design.toggles == list(TOGGLES)
+    partial = st.design_of([{"gyro": 0, "drag": 0}, {"gyro": 1, "drag": 0}, {"gyro": 1, "drag": 1}])
+    assert not partial.full_factorial
+
+
+def test_main_effect_matches_brute_force_definition():
+    """Contrast formula == mean over samples and other factors' settings of (on - off)."""
+    design, x, y = synthetic_y(n=5)
+    eff = st.per_sample_effects(y, design, design.terms(2))
+    for j in range(3):
+        on = [i for i in range(8) if x[i, j] == 1]
+        diffs = []
+        for i in on:
+            partner = [p for p in range(8) if x[p, j] == 0 and
+                       all(x[p, m] == x[i, m] for m in range(3) if m != j)][0]
+            diffs.append(y[:, i] - y[:, partner])
+        assert np.allclose(eff[:, j], np.mean(diffs, axis=0), rtol=0, atol=1e-12)
+    # interaction gyro:centripetal = (effect of a with b on) - (effect of a with b off)
+    ab = design.terms(2).index((0, 1))
+    cell = {tuple(r): i for i, r in enumerate(x)}
+    dd = np.mean([y[:, cell[(1, 1, c)]] - y[:, cell[(0, 1, c)]] - y[:, cell[(1, 0, c)]]
+                  + y[:, cell[(0, 0, c)]] for c in (0, 1)], axis=0)
+    assert np.allclose(eff[:, ab], dd, rtol=0, atol=1e-12)
+
+
+def test_effects_and_interaction_recovered_within_intervals():
+    design, _, y = synthetic_y()
+    rows, shares, n = st.factor_effects(y, design, 0, "y", n_boot=2000, seed=3)
+    assert n == 200
+    truth = {"gyro": 2.05, "centripetal": 0.55, "drag": 0.0, "gyro:centripetal": 0.1,
+             "gyro:drag": 0.0, "centripetal:drag": 0.0}
+    got = {r.term: r for r in rows}
+    assert set(got) == set(truth)
+    for term, true in truth.items():
+        r = got[term]
+        assert r.ci_low <= true <= r.ci_high, (term, r)
+        se = (r.ci_high - r.ci_low) / (2 * 1.96)
+        assert abs(r.effect - true) < SE_BOUND * se, (term, r.effect, true)
+    assert got["gyro"].significant() and got["gyro:centripetal"].significant()
+    assert not got["drag"].significant()
+    # sorted by influence: gyro, then centripetal, then the interaction
+    assert [r.term for r in rows[:3]] == ["gyro", "centripetal", "gyro:centripetal"]
+
+
+def expected_shares(sigma, sample_sd):
+    """With +-1 codes y = const + 1.025 A + 0.275 B + 0.025 AB + e, so the share of a term is
+    beta^2 / (sum beta^2 + sigma^2 + sample_sd^2)."""
+    betas = {"gyro": 1.025, "centripetal": 0.275, "gyro:centripetal": 0.025}
+    total = sum(b ** 2 for b in betas.values()) + sigma ** 2 + sample_sd ** 2
+    return {t: b ** 2 / total for t, b in betas.items()}, sample_sd ** 2 / total
+
+
+def test_variance_shares_match_the_model():
+    design, _, y = synthetic_y(sigma=0.1)
+    shares = st.factorial_anova(y, design)
+    for term, share in expected_shares(0.1, 0.0)[0].items():
+        assert shares[term] == pytest.approx(share, abs=SHARE_TOL)
+    assert shares["drag"] < SHARE_TOL and shares["between samples"] < SHARE_TOL
+    assert sum(shares.values()) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_between_sample_variation_goes_to_its_own_share():
+    design, _, y = synthetic_y(n=1000, sigma=0.1, sample_sd=0.5)
+    shares = st.factorial_anova(y, design)
+    expected, between = expected_shares(0.1, 0.5)
+    for term, share in expected.items():
+        assert shares[term] == pytest.approx(share, abs=BLOCKED_SHARE_TOL)
+    assert shares["between samples"] == pytest.approx(between, abs=BLOCKED_SHARE_TOL)
+    assert sum(shares.values()) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_bootstrap_is_seeded():
+    design, _, y = synthetic_y(n=30)
+    a = st.factor_effects(y, design, 0, "y", n_boot=500, seed=5)[0]
+    b = st.factor_effects(y, design, 0, "y", n_boot=500, seed=5)[0]
+    c = st.factor_effects(y, design, 0, "y", n_boot=500, seed=6)[0]
+    assert [(r.ci_low, r.ci_high) for r in a] == [(r.ci_low, r.ci_high) for r in b]
+    assert [(r.ci_low, r.ci_high) for r in a] != [(r.ci_low, r.ci_high) for r in c]
+
+
+def test_rows_with_nan_are_excluded_not_propagated():
+    design, _, y = synthetic_y(n=50)
+    y[7, 3] = np.nan
+    rows, _, n = st.factor_effects(y, design, 0, "y", n_boot=300)
+    assert n == 49 and all(np.isfinite(r.effect) for r in rows)
+
+
+def test_non_factorial_design_reports_paired_difference_to_reference():
+    rng = np.random.Generator(np.random.PCG64(2))
+    y = np.stack([np.zeros(40), 1.0 + 0.1 * rng.standard_normal(40), 5 + 0 * np.arange(40)], 1)
+    design = st.design_of([{"gyro": 0}, {"gyro": 1}, {"gyro": 1, "drag": 1}])
+    rows, shares, _ = st.factor_effects(y, design, 0, "m", variant_names=["s", "nf", "full"],
+                                        n_boot=500)
+    got = {r.term: r for r in rows}
+    assert got["full"].effect == 5 and got["full"].kind == "variant_vs_reference"
+    assert got["nf"].ci_low < 1.0 < got["nf"].ci_high
+    assert sum(shares.values()) == pytest.approx(1.0)
+
+
+def ishigami(x, a=7.0, b=0.1):
+    return np.sin(x[..., 0]) + a * np.sin(x[..., 1]) ** 2 + b * x[..., 2] ** 4 * np.sin(x[..., 0])
+
+
+def ishigami_analytic(a=7.0, b=0.1):
+    """Closed-form Sobol indices of the Ishigami function (Saltelli et al., Global Sensitivity
+    Analysis: The Primer, 2008)."""
+    pi4 = np.pi ** 4
+    v1 = 0.5 * (1 + b * pi4 / 5) ** 2
+    v2 = a ** 2 / 8
+    v13 = b ** 2 * np.pi ** 8 * 8 / 225
+    v = v1 + v2 + v13
+    return np.array([v1, v2, 0]) / v, np.array([v1 + v13, v2, v13]) / v
+
+
+def test_ishigami_analytic_values_are_the_published_ones():
+    s1, st_ = ishigami_analytic()
+    assert np.allclose(s1, [0.3139, 0.4424, 0.0], atol=5e-5)
+    assert np.allclose(st_, [0.5576, 0.4424, 0.2437], atol=5e-5)
+
+
+def saltelli_matrix(n, k, rng):
+    a = rng.uniform(-np.pi, np.pi, (n, k))
+    b = rng.uniform(-np.pi, np.pi, (n, k))
+    ab = [np.where(np.arange(k) == i, b, a) for i in range(k)]
+    return np.concatenate([a, b] + ab)
+
+
+def test_sobol_indices_of_ishigami():
+    rng = np.random.Generator(np.random.PCG64(2026))
+    p = saltelli_matrix(SOBOL_N, 3, rng)
+    layout = st.detect_saltelli(p)
+    assert layout is not None and layout.n_base == SOBOL_N and layout.order == [0, 1, 2]
+    y = ishigami(p).reshape(5, SOBOL_N)
+    out = st.sobol_indices(y[0], y[1], y[2:], n_boot=400, seed=1)
+    s1, st_ = ishigami_analytic()
+    assert np.allclose(out["S1"], s1, atol=SOBOL_TOL), out["S1"]
+    assert np.allclose(out["ST"], st_, atol=SOBOL_TOL), out["ST"]
+    assert np.all((out["S1_low"] <= s1) & (s1 <= out["S1_high"]))
+    assert np.all((out["ST_low"] <= st_) & (st_ <= out["ST_high"]))
+
+
+def test_saltelli_layout_detection_finds_swapped_columns_and_rejects_others():
+    rng = np.random.Generator(np.random.PCG64(4))
+    p = saltelli_matrix(16, 3, rng)
+    assert st.detect_saltelli(p[:, [2, 0, 1]]).order == [1, 2, 0]
+    assert st.detect_saltelli(rng.uniform(size=(80, 3))) is None
+    assert st.detect_saltelli(p[:-1]) is None
+
+
+def test_spearman():
+    rng = np.random.Generator(np.random.PCG64(9))
+    x = rng.uniform(size=200)
+    rho, p, lo, hi, n = st.spearman_with_ci(x, np.exp(3 * x))
+    assert rho == pytest.approx(1.0) and n == 200
+    rho, p, lo, hi, _ = st.spearman_with_ci(x, rng.uniform(size=200))
+    assert lo < 0 < hi and p > 0.05
+
+
+def test_pairing_excludes_every_sample_with_a_failed_run(tmp_path):
+    import synthetic
+    from quadmc_report import io as rio
+    path = synthetic.write(tmp_path / "f.h5", n_samples=6,
+                           failures={(2, 5): (1, "diverged"), (4, 0): (3, "timeout")})
+    res = rio.load(path)
+    pr = st.pair_by_sample(res)
+    assert list(pr.excluded) == [2, 4] and list(pr.samples) == [0, 1, 3, 5]
+    assert sorted(res.run_id[pr.failed_runs]) == [2 * 16 + 5, 4 * 16]
+    assert np.isfinite(pr.table(res, res.metrics["energy_J"])).all()
