@@ -35,6 +35,11 @@ inline constexpr double kRoundOff = 1e-12;
 // --- flight (engine/src/flight) -------------------------------------------------------------
 
 // --- study (engine/src/study) ---------------------------------------------------------------
+// Normal quantile (AS 241, ~1e-16 relative) against scipy's ndtri (Cephes, also ~1e-16): both
+// round-off limited; 1e-14 relative to max(1, |z|).
+inline constexpr double kQuantileRelative = 1e-14;
+// Phi^-1(Phi(z)) through erfc: erfc's ~1e-16 relative error moves z by ~1e-16 / |z|; 1e-13.
+inline constexpr double kQuantileInverse = 1e-13;
 
 // --- runner and io (engine/src/runner, engine/src/io) ---------------------------------------
 

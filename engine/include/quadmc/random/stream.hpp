@@ -12,7 +12,15 @@
 namespace quadmc::random {
 
 // Distinct purposes get disjoint streams for the same sample.
-enum class Purpose : std::uint64_t { parameters = 1, turbulence = 2, bootstrap = 3, test = 99 };
+// lhs_permutation/lhs_jitter: the Latin hypercube's per-dimension permutations and per-row offsets.
+enum class Purpose : std::uint64_t {
+  parameters = 1,
+  turbulence = 2,
+  bootstrap = 3,
+  lhs_permutation = 4,
+  lhs_jitter = 5,
+  test = 99
+};
 
 class Stream {
  public:
