@@ -8,7 +8,7 @@ import html as _html
 import re
 from typing import Dict
 
-from .tables import fmt
+from .tables import display
 
 CSS = """
 body { font-family: sans-serif; margin: 2em auto; max-width: 1150px; color: #222; }
@@ -30,7 +30,7 @@ def _inline(text: str) -> str:
 
 def _table(header, rows) -> str:
     head = "".join(f"<th>{_html.escape(str(h))}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{_html.escape(fmt(v))}</td>" for v in r) + "</tr>"
+    body = "".join("<tr>" + "".join(f"<td>{_html.escape(display(v))}</td>" for v in r) + "</tr>"
                    for r in rows)
     return f"<table><tr>{head}</tr>{body}</table>"
 

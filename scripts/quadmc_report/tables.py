@@ -24,6 +24,12 @@ def fmt(x, digits: int = 4) -> str:
     return str(x)
 
 
+def display(x, digits: int = 4) -> str:
+    """fmt for people: an undefined value (NaN) shows as a dash."""
+    text = fmt(x, digits)
+    return "-" if text == "nan" else text
+
+
 def write_csv(path: str, header: Sequence[str], rows: List[Sequence]) -> str:
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
@@ -102,5 +108,5 @@ def write_all(a, outdir: str) -> List[str]:
 def markdown(header: Sequence[str], rows: List[Sequence], digits: int = 4) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     for r in rows:
-        lines.append("| " + " | ".join(fmt(v, digits).replace("|", "/") for v in r) + " |")
+        lines.append("| " + " | ".join(display(v, digits).replace("|", "/") for v in r) + " |")
     return "\n".join(lines)

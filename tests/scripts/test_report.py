@@ -1,0 +1,183 @@
+"""The report end to end: on synthetic files (factorial with failures, the paper's three
+variants, a saltelli design), on a real file from the engine when it is built, the version
+refusal of the command line, and rendering of the HTML in headless Chromium."""
+
+import csv
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import synthetic
+from quadmc_report import cli
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+REPORT = os.path.join(ROOT, "scripts", "report")
+N_BOOT = 300  # enough for the outputs to exist; the statistics tests check the intervals
+CHROMIUM = "/usr/bin/chromium"
+
+
+def read_csv(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def assert_png(path):
+    with open(path, "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n", path
+
+
+@pytest.fixture(scope="module")
+def factorial_report(tmp_path_factory):
+    d = tmp_path_factory.mktemp("factorial")
+    path = synthetic.write(d / "r.h5", n_samples=12,
+                           params={"gust_peak": ("/wind/gusts/1/peak",
+                                                 np.linspace(3, 5, 12)),
+                                   "direction": ("/wind/direction", np.linspace(0, 1, 12)[::-1])},
+                           failures={(4, 3): (1, "diverged at t = 12.3 s"),
+                                     (7, 0): (3, "wall-time limit 60 s")})
+    out = cli.run(path, str(d / "report"), n_boot=N_BOOT)
+    return d / "report", out
+
+
+def test_every_table_and_figure_exists(factorial_report):
+    outdir, out = factorial_report
+    for name in ("report.html", "summary.md", "effects.csv", "variance_shares.csv",
+                 "sensitivity.csv", "failures.csv", "table1.csv"):
+        assert (outdir / name).stat().st_size > 0, name
+    for name in ("fig4_gusts", "fig5_profile", "fig7_velocities", "fig8_coordinates",
+                 "rotor_speeds", "effects", "variance_shares", "distributions", "sensitivity"):
+        assert name in out["figures"], name
+        assert_png(out["figures"][name])
+    assert (outdir / "figures" / "spearman.png").exists()
+
+
+def test_tables_content(factorial_report):
+    outdir, out = factorial_report
+    effects = read_csv(outdir / "effects.csv")
+    metrics = {r["metric"] for r in effects}
+    assert "energy_J" in metrics and "failure_time" not in metrics  # all NaN: reported in notes
+    energy = [r for r in effects if r["metric"] == "energy_J"]
+    assert energy[0]["term"] == "gyro" and float(energy[0]["variance_share"]) > 0.5
+    assert len(energy) == 4 + 6  # main effects + two-factor interactions of 4 toggles
+    shares = read_csv(outdir / "variance_shares.csv")
+    total = sum(float(r["share"]) for r in shares if r["metric"] == "energy_J")
+    assert total == pytest.approx(1.0, abs=1e-9)
+    failures = read_csv(outdir / "failures.csv")
+    assert [(int(r["sample_id"]), r["status"]) for r in failures] == [(4, "diverged"),
+                                                                      (7, "timeout")]
+    assert all(int(r["n_samples"]) == 10 for r in effects)
+    sens = read_csv(outdir / "sensitivity.csv")
+    assert {r["method"] for r in sens} == {"spearman"}
+    summary = (outdir / "summary.md").read_text()
+    assert "**Failed runs: 2.**" in summary and "2 sample(s) excluded" in summary
+    assert "max |difference| = 0 m/s" in summary  # the synthetic wind follows eq (18)-(19)
+
+
+def test_html_is_self_contained(factorial_report):
+    outdir, out = factorial_report
+    text = (outdir / "report.html").read_text()
+    assert text.count("data:image/png;base64,") == len(out["figures"])
+    assert "src=\"figures/" not in text and "<script" not in text
+
+
+def test_saltelli_design_gives_sobol_indices(tmp_path):
+    """Metric = Ishigami of three sampled parameters in the documented saltelli row order."""
+    n, k = 256, 3
+    rng = np.random.Generator(np.random.PCG64(1))
+    a, b = rng.uniform(-np.pi, np.pi, (n, k)), rng.uniform(-np.pi, np.pi, (n, k))
+    p = np.concatenate([a, b] + [np.where(np.arange(k) == i, b, a) for i in range(k)])
+    names = ["x1", "x2", "x3"]
+
+    def metrics(sample, factors, params, rng):
+        out = synthetic.default_metrics(sample, factors, params, rng)
+        x = [params[nm] for nm in names]
+        out["energy_J"] = np.sin(x[0]) + 7 * np.sin(x[1]) ** 2 + 0.1 * x[2] ** 4 * np.sin(x[0])
+        return out
+
+    study = {"name": "salt", "description": "", "seed": 1,
+             "sampling": {"design": "saltelli", "samples": n}, "factors": {}}
+    path = synthetic.write(tmp_path / "s.h5", n_samples=p.shape[0],
+                           variants=synthetic.PAPER_VARIANTS[:2], metric_fn=metrics,
+                           params={nm: (f"/x/{nm}", p[:, i]) for i, nm in enumerate(names)},
+                           study=study, trajectory_samples=())
+    out = cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
+    rows = [r for r in read_csv(tmp_path / "rep" / "sensitivity.csv")
+            if r["metric"] == "energy_J" and r["variant"] == "simplified"]
+    st_ = {r["parameter"]: float(r["ST"]) for r in rows}
+    # N = 256 base rows only: loose (0.15) but separates x1, x2 (~0.5) from x3 (0.24) and 0
+    assert st_ == pytest.approx({"x1": 0.5576, "x2": 0.4424, "x3": 0.2437}, abs=0.15)
+    assert "sensitivity" in out["figures"] and out["figures"]["sensitivity"].endswith("sobol.png")
+    assert "fig7_velocities" not in out["figures"]  # no trajectories kept: said, not drawn
+
+
+def run_cli(*args, env=None):
+    return subprocess.run([REPORT, *map(str, args)], capture_output=True, text=True, env=env,
+                          timeout=600)
+
+
+def test_cli_refuses_unknown_format_version(tmp_path):
+    path = synthetic.write(tmp_path / "v2.h5", n_samples=1, format_version=2)
+    r = run_cli(path, "-o", tmp_path / "out")
+    assert r.returncode == 2 and "unsupported results format_version 2" in r.stderr
+    assert not (tmp_path / "out" / "report.html").exists()
+
+
+def test_cli_says_what_is_missing_without_numpy(tmp_path):
+    fake = tmp_path / "bin"
+    fake.mkdir()
+    stub = fake / "python3"  # an interpreter that sees none of the packages
+    stub.write_text(f"#!/bin/sh\nexec {sys.executable} -S -I \"$@\"\n")
+    stub.chmod(0o755)
+    env = {"PATH": f"{fake}:/bin", "QUADMC_PYTHON": str(stub), "HOME": str(tmp_path)}
+    script = tmp_path / "report"
+    shutil.copy(REPORT, script)
+    text = script.read_text().replace("/usr/bin/python3", str(stub))
+    script.write_text(text)
+    r = subprocess.run(["/bin/bash", str(script), "x.h5", "-o", "y"], capture_output=True,
+                       text=True, env=env, timeout=60)
+    assert r.returncode == 3
+    assert "missing numpy scipy h5py matplotlib" in r.stderr and "scripts/setup" in r.stderr
+
+
+def test_report_of_a_real_engine_file(tmp_path):
+    binary = os.environ.get("QUADMC_BIN", os.path.join(ROOT, "build", "release", "bin", "quadmc"))
+    study = os.path.join(ROOT, "studies", "smoke.json")
+    if not os.access(binary, os.X_OK):
+        pytest.skip(f"engine binary {binary} not built (set QUADMC_BIN or run scripts/test)")
+    if not os.path.exists(study):
+        pytest.skip("studies/smoke.json absent (written with the study format, issue 4)")
+    h5 = tmp_path / "smoke.h5"
+    r = subprocess.run([binary, "run", study, "-o", str(h5), "--progress", "none"],
+                       capture_output=True, text=True, timeout=600)
+    if r.returncode != 0 and not h5.exists():
+        if "run" in r.stderr and ("not found" in r.stderr or "Subcommand" in r.stderr):
+            pytest.skip(f"`quadmc run` not available yet: {r.stderr.strip()[:200]}")
+        pytest.fail(f"quadmc run failed ({r.returncode}): {r.stderr}")
+    out = run_cli(h5, "-o", tmp_path / "rep", "--bootstrap", N_BOOT)
+    assert out.returncode == 0, out.stderr
+    for name in ("report.html", "summary.md", "effects.csv", "variance_shares.csv"):
+        assert (tmp_path / "rep" / name).stat().st_size > 0, name
+    for name in ("fig4_gusts.png", "fig5_profile.png", "effects.png", "distributions.png"):
+        assert_png(tmp_path / "rep" / "figures" / name)
+
+
+@pytest.mark.skipif(not os.access(CHROMIUM, os.X_OK), reason="chromium not installed")
+def test_html_renders_in_headless_chromium(factorial_report, tmp_path):
+    import matplotlib.image as mpimg
+    outdir, _ = factorial_report
+    shot = tmp_path / "shot.png"
+    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+           "--no-first-run", "--disable-background-networking", "--disable-component-update",
+           "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}", f"--screenshot={shot}",
+           "--window-size=1200,2000", f"file://{outdir / 'report.html'}"]
+    subprocess.run(cmd, capture_output=True, timeout=180)
+    assert shot.exists() and shot.stat().st_size > 0, "chromium wrote no screenshot"
+    img = mpimg.imread(str(shot))[..., :3]
+    assert img.shape[0] >= 1000 and img.shape[1] >= 1000
+    assert float(img.std()) > 0.05  # text, tables and plots, not a blank page
+    colours = np.unique((img.reshape(-1, 3) * 255).astype(np.uint8), axis=0)
+    assert len(colours) > 50  # anti-aliased figures, not only black text on white
