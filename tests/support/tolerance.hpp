@@ -29,6 +29,38 @@ namespace tolerance {
 inline constexpr double kRoundOff = 1e-12;
 
 // --- model (engine/src/model) ---------------------------------------------------------------
+// Same physics by two formulations (body vs inertial frame, matrix inverses of inertia with
+// condition ~2): round-off of O(100) intermediate terms, relative to the largest term.
+inline constexpr double kIndependentFormulation = 1e-11;
+// Quantities integrated over many steps where RK4 is exact (free fall) or the state is an exact
+// equilibrium (hover): round-off accumulated over ~1e4 steps, in metres or m/s.
+inline constexpr double kAccumulatedRoundOff = 1e-9;
+// Torque-free rigid body, RK4 at dt = 1 ms over 20 s with |Omega| ~ 4 rad/s: the local error
+// (Omega dt)^5 ~ 1e-12 summed over 2e4 steps; relative drift of energy and |L| measured ~1e-11.
+inline constexpr double kRigidBodyInvariantDrift = 1e-9;
+// Growth rate of the intermediate-axis instability measured from the linear phase of a
+// nonlinear run: the decaying mode and nonlinear terms bias it by a few per cent.
+inline constexpr double kGrowthRate = 0.05;
+// Gyroscopic precession vs its analytic harmonic solution, RK4 dt = 1 ms over one period
+// (|lambda dt| ~ 3e-4): global error ~1e-14 of the amplitude; 1e-9 relative.
+inline constexpr double kPrecession = 1e-9;
+// RK4 order from error ratios at dt = 2, 1, 0.5 ms: the ratio of a 4th-order method tends to 16;
+// next-order terms (|lambda dt| up to 0.8 for the speed loop) move it by up to ~15 %.
+inline constexpr double kOrderRatio = 0.15;
+// Dryden statistics from a seeded series of T / tau >= 5e4 correlation times: the sample variance
+// has relative standard deviation sqrt(2 tau / T) <= 0.6 %, the sample autocorrelation at lag
+// ~tau an absolute one <= 0.5 %; 3 % and 0.025 are 5 sigma.
+inline constexpr double kDrydenVariance = 0.03;
+inline constexpr double kDrydenCorrelation = 0.025;
+// Quasi-steady current vs the sub-stepped L di/dt reference: the torque lags by L/R = 25 us
+// after each voltage jump, so the speed error is bounded by |lambda| L/R ~ 1 % of the command
+// step (measured 0.22 % at the 1 ms samples).
+inline constexpr double kQuasiSteadyPeak = 0.01;
+// ... and has decayed with the speed loop (exp(-lambda 10 ms) ~ 0.02) by the next command.
+inline constexpr double kQuasiSteadySettled = 1e-3;
+// Motor steady states reached after >60 time constants (0.5 s closed loop, 2 s open loop):
+// residual ~1e-12 relative; 1e-10 relative.
+inline constexpr double kMotorSteadyState = 1e-10;
 
 // --- control (engine/src/control) -----------------------------------------------------------
 

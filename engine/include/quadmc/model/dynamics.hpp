@@ -3,6 +3,7 @@
 // immutable parameters, the factor switches, time, state and the held inputs.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "quadmc/config/params.hpp"
 #include "quadmc/model/state.hpp"

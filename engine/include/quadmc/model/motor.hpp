@@ -34,7 +34,8 @@ double steady_state_voltage(const Motor& m, const Vehicle& v, double w);
 double steady_state_speed(const Motor& m, const Vehicle& v, double U);
 
 // Linearised pole of the bldc speed loop at speed w [1/s, negative]:
-// -(k_M (k_e + kp)/R + 2 d w) / (J_r + k_M kd / R) (feedforward slope included in the numerator).
+// -(k_M (k_e + kp)/R + 2 d w) / (J_r + k_M kd / R). The feedforward depends on w_d only, so it
+// does not move the pole.
 double speed_loop_pole(const Motor& m, const Vehicle& v, double w);
 
 // Motor at constant voltage U (no speed loop), quasi-steady current.

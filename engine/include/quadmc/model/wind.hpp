@@ -10,6 +10,7 @@
 // c = |n . v/|v||, n = R_t e_y the rotor axis. The caller rotates it into the body by R_t^T.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "quadmc/config/params.hpp"
 
