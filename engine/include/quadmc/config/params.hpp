@@ -109,11 +109,13 @@ struct PDD2Gains {
 struct Controller {
   double rate_hz = 100.0;    // discrete update rate, zero-order hold between updates
   bool derive_gains = true;  // true: gains below are replaced by pole placement
-  // Closed-loop poles (rad/s, negative real parts) used when derive_gains is true.
-  std::array<double, 3> horizontal_poles{-2.0, -3.0, -4.0};
+  // Closed-loop poles (rad/s, negative real parts) used when derive_gains is true. Chosen in
+  // docs/controller.md: slow enough that the voltage-limited rotor slew (~2500 rad/s^2) and the
+  // 10 ms hold do not matter, fast enough to track the 1 rad/s manoeuvre within a few cm/s.
+  std::array<double, 3> horizontal_poles{-3.0, -4.0, -5.0};
   // Vertical velocity loop: dw -> V_y is a single integrator, so it is a P loop with one pole
   // (docs/controller.md: derivative terms on a single integrator are unrealisable at the rate).
-  double vertical_pole = -5.0;
+  double vertical_pole = -6.0;
   // Both poles of the hover altitude cascade (altitude PD around the closed vertical loop).
   std::array<double, 2> altitude_poles{-3.0, -4.0};
   std::array<double, 2> yaw_poles{-2.0, -3.0};
