@@ -13,6 +13,7 @@ import numpy as np  # noqa: E402
 
 from . import paper  # noqa: E402
 from . import wind  # noqa: E402
+from .io import base_config  # noqa: E402
 
 DPI = 110
 DEFAULT_UNITS = {"t": "s", "position": "m", "velocity_body": "m/s", "euler": "rad",
@@ -34,7 +35,7 @@ def _unit(units: str) -> str:
 
 
 def _duration(study: dict) -> float:
-    scen = wind.base_config(study).get("scenario", {})
+    scen = base_config(study).get("scenario", {})
     return float(scen.get("duration", paper.FIG4_GUSTS["duration_s"])) \
         if isinstance(scen, dict) else paper.FIG4_GUSTS["duration_s"]
 

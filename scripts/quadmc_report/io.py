@@ -17,6 +17,13 @@ FORMAT_NAME = "quadmc-results"
 SUPPORTED_VERSIONS = (1,)
 TOGGLES = ("gyro", "centripetal", "drag", "wind", "rotor_inertia")
 STATUS_OK = 0
+STATUS_NOT_RUN = -1  # a row allocated but not (yet) flown: shard or interrupted files
+
+
+def base_config(study: dict) -> dict:
+    """The study's base configuration (the canonical study JSON holds it whole under `base`)."""
+    base = study.get("base", {}) if isinstance(study, dict) else {}
+    return base if isinstance(base, dict) else {}
 
 
 class FormatError(ValueError):
@@ -92,6 +99,9 @@ class Results:
     param_pointers: Dict[str, str]
     metrics: Dict[str, np.ndarray]  # metric name -> float64 per run
     metric_units: Dict[str, str]
+    metric_definitions: Dict[str, str] = field(default_factory=dict)
+    param_describe: Dict[str, str] = field(default_factory=dict)
+    reference_name: Optional[str] = None  # as the file states it (/runs attribute or flag)
     trajectories: Dict[int, Dict[str, Dict[str, np.ndarray]]] = field(default_factory=dict)
     trajectory_units: Dict[str, str] = field(default_factory=dict)
 
@@ -117,11 +127,34 @@ class Results:
             out.append(values)
         return out
 
+    def choices(self, name: str) -> Optional[list]:
+        """The values of a `choice` parameter, from the study as run (None if not a choice)."""
+        for spec in self.study.get("parameters", []) if isinstance(self.study, dict) else []:
+            if isinstance(spec, dict) and spec.get("name") == name and "choice" in spec:
+                choice = spec["choice"]
+                return list(choice.get("values", [])) if isinstance(choice, dict) else None
+        return None
+
+    def resolved_param(self, name: str) -> list:
+        """Per-run value of a parameter as the flight used it: a choice's stored number is
+        the chosen value itself when the choices are numbers and it is one of them, else the
+        index of the choice (docs/studies.md)."""
+        raw = self.params[name]
+        values = self.choices(name)
+        if not values:
+            return raw.tolist()
+        numeric = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in values)
+        if numeric and set(np.unique(raw).tolist()) <= {float(v) for v in values}:
+            return raw.tolist()
+        return [values[int(v)] if 0 <= int(v) < len(values) else None for v in raw]
+
     def status_name(self, code: int) -> str:
         return self.status_names.get(int(code), f"status {int(code)}")
 
     def reference_variant(self) -> Optional[int]:
         """Index of the variant the difference metrics (e_rotor*, int_sq_*) are measured against."""
+        if self.reference_name in self.variant_names:
+            return self.variant_names.index(self.reference_name)
         factors_spec = self.study.get("factors", {}) if isinstance(self.study, dict) else {}
         ref = factors_spec.get("reference") if isinstance(factors_spec, dict) else None
         if isinstance(ref, str) and ref in self.variant_names:
@@ -137,20 +170,27 @@ class Results:
         return None
 
 
-def _read_variant_names(runs, variant_id: np.ndarray) -> List[str]:
+def _read_variants(runs, variant_id: np.ndarray):
+    """(names, reference name or None) from /runs/variants (compound rows: name, one flag per
+    toggle, reference flag) and the /runs reference_variant attribute."""
     n = int(variant_id.max()) + 1 if variant_id.size else 0
-    if "variants" not in runs:
-        return [f"variant_{i}" for i in range(n)]
-    obj = runs["variants"]
+    names = [f"variant_{i}" for i in range(n)]
+    ref = _text(runs.attrs["reference_variant"]) if "reference_variant" in runs.attrs else None
+    obj = runs.get("variants")
     if isinstance(obj, h5py.Group):
         for key in ("name", "names"):
             if key in obj:
-                return _strings(obj[key])
-        return [f"variant_{i}" for i in range(n)]
-    if obj.dtype.names:
+                names = _strings(obj[key])
+    elif isinstance(obj, h5py.Dataset) and obj.dtype.names:
+        rows = obj[()]
         key = "name" if "name" in obj.dtype.names else obj.dtype.names[0]
-        return [_text(v) for v in obj[key]]
-    return _strings(obj)
+        names = [_text(v) for v in rows[key]]
+        if ref is None and "reference" in obj.dtype.names:
+            flagged = [names[i] for i, f in enumerate(rows["reference"]) if f]
+            ref = flagged[0] if flagged else None
+    elif isinstance(obj, h5py.Dataset):
+        names = _strings(obj)
+    return names, ref
 
 
 def _read_trajectories(f, out: Results) -> None:
@@ -208,26 +248,30 @@ def load(path: str, with_trajectories: bool = True) -> Results:
         done = np.ones(n, dtype=bool)
         if "done" in runs:  # a run never flown (interrupted file) is not a failure: drop it
             done = np.asarray(runs["done"][()]).astype(bool)
+        done &= status != STATUS_NOT_RUN
         sample_id = np.asarray(runs["sample_id"][()], dtype=np.int64)
         variant_id = np.asarray(runs["variant_id"][()], dtype=np.int64)
         wall = (np.asarray(runs["wall_time_s"][()], dtype=float) if "wall_time_s" in runs
                 else np.full(n, np.nan))
         message = _strings(runs["message"]) if "message" in runs else [""] * n
-        variant_names = _read_variant_names(runs, variant_id)
+        variant_names, reference_name = _read_variants(runs, variant_id)
         factors = {}
         if "factors" in f:
             for t, ds in f["factors"].items():
                 factors[t] = np.asarray(ds[()]).astype(np.int64)
-        params, pointers = {}, {}
+        params, pointers, describe = {}, {}, {}
         if "params" in f:
             for name, ds in f["params"].items():
                 params[name] = np.asarray(ds[()], dtype=float)
                 pointers[name] = _text(ds.attrs["pointer"]) if "pointer" in ds.attrs else ""
-        metrics, units = {}, {}
+                describe[name] = _text(ds.attrs["describe"]) if "describe" in ds.attrs else ""
+        metrics, units, definitions = {}, {}, {}
         if "metrics" in f:
             for name, ds in f["metrics"].items():
                 metrics[name] = np.asarray(ds[()], dtype=float)
                 units[name] = _text(ds.attrs["units"]) if "units" in ds.attrs else ""
+                if "definition" in ds.attrs:
+                    definitions[name] = _text(ds.attrs["definition"])
         keep = np.flatnonzero(done)
         res = Results(
             path=str(path), attrs=attrs, study=study if isinstance(study, dict) else {},
@@ -237,7 +281,9 @@ def load(path: str, with_trajectories: bool = True) -> Results:
             variant_names=variant_names,
             factors={k: v[keep] for k, v in factors.items()},
             params={k: v[keep] for k, v in params.items()}, param_pointers=pointers,
-            metrics={k: v[keep] for k, v in metrics.items()}, metric_units=units)
+            metrics={k: v[keep] for k, v in metrics.items()}, metric_units=units,
+            metric_definitions=definitions, param_describe=describe,
+            reference_name=reference_name)
         res.attrs["runs_not_done"] = int(n - keep.size)
         if with_trajectories:
             _read_trajectories(f, res)

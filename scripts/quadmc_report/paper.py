@@ -146,22 +146,30 @@ class InertiaComparison:
 
 
 def _inertia_per_sample(res, pairing) -> Optional[Dict[str, np.ndarray]]:
-    """Ixx, Iyy, Izz of each paired sample, from /params where varied, else the base config."""
-    base = res.study.get("base", {}).get("vehicle", {}).get("inertia", {}) \
-        if isinstance(res.study.get("base", {}), dict) else {}
-    out = {}
+    """Ixx, Iyy, Izz of each paired sample: from parameters at /vehicle/inertia/<axis> (number
+    or numeric choice) or /vehicle/inertia (a choice of whole inertia objects), else the base
+    config. None when the study does not vary the inertia."""
+    base = rio.base_config(res.study).get("vehicle", {})
+    base = base.get("inertia", {}) if isinstance(base, dict) else {}
+    run_of_row = np.full(pairing.samples.size, -1)
+    keep = pairing.row_of_run >= 0
+    run_of_row[pairing.row_of_run[keep]] = np.flatnonzero(keep)
+    out = {axis: np.full(pairing.samples.size, float(base.get(axis, PRINTED_INERTIA[axis])))
+           for axis in ("Ixx", "Iyy", "Izz")}
     varied = False
-    for axis in ("Ixx", "Iyy", "Izz"):
-        name = next((n for n, p in res.param_pointers.items()
-                     if p == f"/vehicle/inertia/{axis}"), None)
-        if name is not None:
+    for name, pointer in res.param_pointers.items():
+        if not pointer.startswith("/vehicle/inertia"):
+            continue
+        values = res.resolved_param(name)
+        per_row = [values[r] for r in run_of_row]
+        axis = pointer[len("/vehicle/inertia/"):] if pointer != "/vehicle/inertia" else ""
+        if axis in out:
+            out[axis] = np.array([float(v) for v in per_row])
             varied = True
-            run_of_row = np.full(pairing.samples.size, -1)
-            keep = pairing.row_of_run >= 0
-            run_of_row[pairing.row_of_run[keep]] = np.flatnonzero(keep)
-            out[axis] = res.params[name][run_of_row]
-        else:
-            out[axis] = np.full(pairing.samples.size, float(base.get(axis, PRINTED_INERTIA[axis])))
+        elif not axis and all(isinstance(v, dict) for v in per_row):
+            for ax in out:
+                out[ax] = np.array([float(v.get(ax, out[ax][i])) for i, v in enumerate(per_row)])
+            varied = True
     return out if varied else None
 
 

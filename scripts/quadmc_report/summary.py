@@ -64,6 +64,21 @@ def _runs(a) -> list:
     return blocks
 
 
+def _definitions(a) -> list:
+    res = a.res
+    blocks = [("table", ["metric", "units", "definition (from the file)"],
+               [[m, res.metric_units.get(m, ""), res.metric_definitions.get(m, "")]
+                for m in sorted(res.metrics)])]
+    if res.params:
+        blocks.append(("table", ["parameter", "pointer", "distribution"],
+                       [[n, res.param_pointers.get(n, ""), res.param_describe.get(n, "")]
+                        for n in sorted(res.params)]))
+    if not res.attrs.get("complete", 1):
+        blocks.append(("p", "**This file is not complete** (an interrupted run or one shard): "
+                            "the statistics cover only the runs in it."))
+    return blocks
+
+
 def _table1(a) -> list:
     t = a.table1
     if t is None:
@@ -189,6 +204,7 @@ def build(a, figures: Dict[str, str]) -> List[tuple]:
         traj = [("p", "No stored trajectories (the study keeps none; `quadmc rerun` writes "
                       "them).")]
     sections = [("quadmc factor-ablation report", _header(a)), ("Runs and failures", _runs(a)),
+                ("Metrics and parameters", _definitions(a)),
                 ("Table I: rotor-speed differences", _table1(a)),
                 ("Factor effects", _effects(a) + [("img", "effects")]),
                 ("Variance shares", _shares(a)),

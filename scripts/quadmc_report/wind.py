@@ -10,6 +10,7 @@ from typing import List, Tuple
 import numpy as np
 
 from . import paper
+from .io import base_config
 
 
 @dataclass
@@ -22,12 +23,6 @@ class WindSpec:
     profile_ref_altitude: float = paper.FIG5_PROFILE["y0_m"]
     profile_exponent: float = paper.FIG5_PROFILE["p"]
     turbulence: bool = False
-
-
-def base_config(study: dict) -> dict:
-    """The study's base configuration (canonical study JSON: `base` holds the overrides)."""
-    base = study.get("base", {}) if isinstance(study, dict) else {}
-    return base if isinstance(base, dict) else {}
 
 
 def wind_spec(study: dict) -> WindSpec:

@@ -107,7 +107,7 @@ def write(path, *, n_samples: int = 10, variants=None,
     n = n_samples * nv
     run_id = np.arange(n)
     sample_id, variant_id = run_id // nv, run_id % nv
-    status = np.zeros(n, dtype=np.int8)
+    status = np.zeros(n, dtype=np.int32)
     message = [""] * n
     metrics = {m: np.zeros(n) for m in METRICS}
     for r in range(n):
@@ -125,21 +125,27 @@ def write(path, *, n_samples: int = 10, variants=None,
         "sampling": {"design": "random", "samples": n_samples},
         "factors": {"variants": {name: f for name, f in variants}, "reference": variants[0][0]}}
     text = json.dumps(study, sort_keys=True)
-    str_t = h5py.string_dtype()
     with h5py.File(path, "w") as f:
         f.attrs.update({"format": "quadmc-results", "format_version": format_version,
                         "engine_version": "0.0-synthetic", "git_commit": "0" * 40,
                         "created_utc": "2026-12-13T00:00:00Z", "study_json": text,
-                        "study_sha256": "0" * 64, "seed": np.uint64(seed)})
+                        "study_sha256": "0" * 64, "seed": np.uint64(seed),
+                        "study_name": study.get("name", ""), "shard": "0/1", "complete": 1,
+                        "sample_count": np.uint64(n_samples), "variant_count": np.uint64(nv)})
         g = f.create_group("runs")
+        g.attrs["reference_variant"] = variants[0][0]
+        g.attrs["row_order"] = "run_id = sample_id * variant_count + variant_id"
         g["run_id"], g["sample_id"], g["variant_id"] = run_id, sample_id, variant_id
         g["status"] = status
         g["status"].attrs["names"] = np.array(STATUS_NAMES, dtype=object)
+        g["status"].attrs["not_run"] = -1
+        g["done"] = np.ones(n, dtype=np.uint8)
         g["wall_time_s"] = rng.uniform(0.01, 0.02, n)
-        g.create_dataset("message", data=np.array(message, dtype=object), dtype=str_t)
-        vt = np.dtype([("name", str_t)] + [(t, np.int8) for t in TOGGLES])
-        g["variants"] = np.array([(name,) + tuple(f[t] for t in TOGGLES) for name, f in variants],
-                                 dtype=vt)
+        g["message"] = np.array([m.encode() for m in message], dtype="S256")  # fixed length
+        vt = np.dtype([("name", "S64")] + [(t, np.uint8) for t in TOGGLES] +
+                      [("reference", np.uint8)])
+        g["variants"] = np.array([(name.encode(),) + tuple(f[t] for t in TOGGLES) + (int(i == 0),)
+                                  for i, (name, f) in enumerate(variants)], dtype=vt)
         fg = f.create_group("factors")
         for t in TOGGLES:
             fg[t] = np.array([variants[v][1][t] for v in variant_id], dtype=np.int8)
@@ -151,6 +157,7 @@ def write(path, *, n_samples: int = 10, variants=None,
         for m in METRICS:
             mg[m] = metrics[m]
             mg[m].attrs["units"] = UNITS[m]
+            mg[m].attrs["definition"] = f"synthetic {m}"
         tg = f.create_group("trajectories")
         for s in trajectory_samples:
             sg = tg.create_group(f"sample_{s}")

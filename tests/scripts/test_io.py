@@ -48,11 +48,11 @@ def test_refuses_a_file_that_is_not_quadmc_results(tmp_path):
 def test_runs_not_done_are_dropped_not_counted_as_failures(tmp_path):
     path = synthetic.write(tmp_path / "partial.h5", n_samples=2)
     with h5py.File(path, "a") as f:
-        done = np.ones(32, dtype=np.int8)
-        done[20:] = 0
-        f["runs/done"] = done
+        f["runs/done"][20:] = 0
+        f["runs/status"][20:] = -1  # the runner's "not run" code
     res = rio.load(path)
     assert res.n_runs == 20 and res.attrs["runs_not_done"] == 12
+    assert np.all(res.status == 0)
 
 
 def test_status_names_from_an_hdf5_enum(tmp_path):

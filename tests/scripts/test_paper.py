@@ -59,3 +59,18 @@ def test_inertia_comparison(tmp_path):
     assert [c.n_samples for c in comp] == [2, 2]
     assert comp[0].ratio_24_13_e1 == pytest.approx(2.2, abs=0.05)
     assert comp[1].ratio_24_13_e1 == pytest.approx(1.0, abs=1e-12)
+
+
+def test_inertia_comparison_from_a_choice_of_inertia_objects(tmp_path):
+    printed = {"Ixx": 0.081, "Iyy": 0.081, "Izz": 0.142}
+    remapped = {"Ixx": 0.081, "Iyy": 0.142, "Izz": 0.081}
+    study = {"name": "inertia", "description": "", "seed": 1,
+             "parameters": [{"name": "inertia", "pointer": "/vehicle/inertia",
+                             "choice": {"values": [printed, remapped], "weights": [1, 1]}}],
+             "factors": {"reference": "simplified"}}
+    path = synthetic.write(tmp_path / "c.h5", n_samples=3, variants=synthetic.PAPER_VARIANTS,
+                           params={"inertia": ("/vehicle/inertia", [0, 1, 1])}, study=study)
+    res = rio.load(path)
+    assert res.resolved_param("inertia")[3] == remapped  # run 3 = sample 1
+    comp = paper.inertia_comparison(res, st.pair_by_sample(res))
+    assert [(c.label, c.n_samples) for c in comp] == [("printed", 1), ("remapped", 2)]
