@@ -63,6 +63,15 @@ inline constexpr double kQuasiSteadySettled = 1e-3;
 inline constexpr double kMotorSteadyState = 1e-10;
 
 // --- control (engine/src/control) -----------------------------------------------------------
+// Pole placement: eigenvalues of a 2x2/3x3 closed-loop matrix with O(10) entries, computed by
+// Eigen's QR iteration; relative accuracy ~1e-13, 1e-9 leaves room for distinct-but-close poles.
+inline constexpr double kPolePlacement = 1e-9;
+// Central difference of an exactly quadratic function (w^2 ~ 5e4, step 1e-3): only round-off,
+// ~1e-11 relative; 1e-7 relative.
+inline constexpr double kQuadraticDifference = 1e-7;
+// First and second divided differences at T = 10 ms of O(10) values: round-off up to
+// ~1e-15 * 10 / T^2 ~ 1e-10.
+inline constexpr double kSecondDifference = 1e-8;
 
 // --- flight (engine/src/flight) -------------------------------------------------------------
 
