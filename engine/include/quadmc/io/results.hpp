@@ -1,0 +1,144 @@
+#pragma once
+// The results file (schemas/results.md): an in-memory image `Results` of every dataset and root
+// attribute, its writer and reader, the crash-safe partial file the runner fills while it runs,
+// and the comparison used by resume, merge and the tests.
+//
+// Rows are indexed by run_id = sample * V + variant and allocated for the whole study at start,
+// so a dataset never depends on the order in which runs finished.
+
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "quadmc/config/params.hpp"
+#include "quadmc/io/trajectory.hpp"
+
+namespace quadmc::io {
+
+inline constexpr const char* kFormatName = "quadmc-results";
+inline constexpr std::int64_t kFormatVersion = 1;
+inline constexpr std::int32_t kStatusNotRun = -1;   // row not (yet) flown: shard or partial files
+inline constexpr std::size_t kMessageLength = 256;  // bytes per /runs/message entry
+
+struct MetricSpec {
+  std::string name;
+  std::string units;
+  std::string definition;
+};
+
+struct VariantInfo {
+  std::string name;
+  Factors factors;
+};
+
+struct ParamColumn {
+  std::string name;
+  std::string pointer;
+  std::string describe;
+  std::vector<double> values;  // per run
+};
+
+struct Results {
+  // Root attributes.
+  std::int64_t format_version = kFormatVersion;
+  std::string engine_version, git_commit, created_utc;
+  std::string study_name, study_json, study_sha256;
+  std::uint64_t seed = 0;
+  std::string shard = "0/1";  // "K/N": which samples this file was asked to run
+  bool complete = false;      // true once every requested sample is done (final files)
+  // Study shape.
+  std::uint64_t sample_count = 0;
+  std::vector<VariantInfo> variants;
+  std::uint32_t reference_variant = 0;
+  std::vector<std::string> status_names;          // index = status code
+  std::vector<std::uint64_t> trajectory_samples;  // samples whose trajectories are kept
+  // One entry per run.
+  std::vector<std::uint64_t> run_id, sample_id;
+  std::vector<std::uint32_t> variant_id;
+  std::vector<std::int32_t> status;
+  std::vector<double> wall_time_s;
+  std::vector<std::string> message;
+  std::vector<std::uint8_t> done;
+  std::vector<ParamColumn> params;
+  std::vector<MetricSpec> metric_specs;
+  std::vector<std::vector<double>> metrics;  // [metric][run]
+
+  std::uint64_t run_count() const { return run_id.size(); }
+  std::size_t metric_index(const std::string& name) const;  // throws if absent
+  bool sample_done(std::uint64_t sample) const;             // all its runs done
+};
+
+// Allocates every per-run column for sample_count * variants rows, filled as "not run"
+// (status -1, metrics NaN, done 0); run_id, sample_id, variant_id, factors filled.
+void allocate_rows(Results& r);
+
+// One finished run, as the runner produces it.
+struct RunRow {
+  std::int32_t status = 0;
+  double wall_time_s = 0.0;
+  std::string message;
+  std::vector<double> metrics;  // in metric_specs order
+};
+struct SampleRows {
+  std::uint64_t sample = 0;
+  std::vector<RunRow> runs;              // one per variant, in variant order
+  std::vector<Trajectory> trajectories;  // empty unless the sample's trajectories are kept
+};
+
+// Where kept trajectories come from when a file is written: `group` in `file` holds sample_<K>
+// groups (a partial file's side files: "/"; a results file: "/trajectories").
+struct TrajectorySource {
+  std::filesystem::path file;
+  std::string group;
+};
+
+// Writes a complete (compressed, chunked) file, copying every sample_<K> group of `sources`
+// under /trajectories.
+void write_results(const std::filesystem::path& p, const Results& r,
+                   std::span<const TrajectorySource> sources = {});
+// Reads every dataset and attribute. Refuses other formats and unknown format versions.
+Results read_results(const std::filesystem::path& p);
+// Reads one kept sample's trajectories from a results file.
+std::vector<Trajectory> read_trajectories(const std::filesystem::path& p, std::uint64_t sample);
+
+// The names of the datasets (and deterministic attributes) that differ, bit for bit, between
+// two results. Excludes what is non-deterministic by nature: wall_time_s, created_utc, and the
+// file's shard/complete labels (schemas/results.md).
+std::vector<std::string> differences(const Results& a, const Results& b);
+
+// NAME.h5.partial while a study runs: the final layout but contiguous, allocated and filled at
+// creation (crash-safe: later writes touch raw data only), with kept trajectories in a side
+// directory NAME.h5.partial.d/ of whole files renamed into place. A batch is written data first,
+// flushed, then its /runs/done flags, flushed: a done flag is never set before its rows.
+class PartialFile {
+ public:
+  // Creates `partial` (via a temporary file renamed into place) from a skeleton with rows
+  // allocated.
+  static PartialFile create(const std::filesystem::path& partial, const Results& skeleton);
+  // Reopens an existing partial file for resuming.
+  static PartialFile open(const std::filesystem::path& partial);
+
+  const Results& contents() const { return r_; }
+  void write(std::span<const SampleRows> batch);
+  // Writes the final file `out` (temporary + rename), then removes the partial file and its
+  // side directory. The partial must be closed by this; the object is unusable afterwards.
+  void finalize(const std::filesystem::path& out);
+  void close();
+
+  static std::filesystem::path side_dir(const std::filesystem::path& partial);
+
+ private:
+  PartialFile(std::filesystem::path p, Results r, h5::Handle f)
+      : path_(std::move(p)), r_(std::move(r)), file_(std::move(f)) {}
+  std::filesystem::path path_;
+  Results r_;
+  h5::Handle file_;
+};
+
+// Several shard files of one study -> one file equal to the single-machine file. Throws unless
+// they share the study (sha256), their done runs do not overlap, and together cover every run.
+void merge_results(std::span<const std::filesystem::path> inputs, const std::filesystem::path& out);
+
+}  // namespace quadmc::io
