@@ -27,7 +27,8 @@ class Analysis:
     sensitivity: List[dict]
     table1: Optional["paper.Table1"]
     inertia: List["paper.InertiaComparison"]
-    wind_spec: "wind.WindSpec"
+    wind_spec: "wind.WindSpec"  # the study's base wind
+    sample_wind_spec: Optional["wind.WindSpec"]  # the trajectory sample's (parameters applied)
     wind_check: Optional[dict]
     trajectory_sample: Optional[int]
     settings: dict
@@ -97,7 +98,11 @@ def _trajectory_sample(res) -> Optional[int]:
 def _wind_check(res, spec, sample):
     if sample is None:
         return None
-    for vname, signals in res.trajectories[sample].items():
+    full = paper.find_variant(res, paper.E2_FACTORS, ("full",))
+    names = sorted(res.trajectories[sample],
+                   key=lambda v: (v != (res.variant_names[full] if full is not None else None), v))
+    for vname in names:
+        signals = res.trajectories[sample][vname]
         f = res.variant_factors()[res.variant_names.index(vname)] \
             if vname in res.variant_names else {}
         if not f.get("wind") or not {"t", "position", "wind_inertial"} <= set(signals):
@@ -136,8 +141,10 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
     method, sens = _sensitivity(res, pairing, level, n_boot, seed, notes)
     spec = wind.wind_spec(res.study)
     sample = _trajectory_sample(res)
-    check = _wind_check(res, spec, sample)
+    sample_spec = wind.wind_spec({"base": res.sample_config(sample)}) \
+        if sample is not None else None
+    check = _wind_check(res, sample_spec, sample)
     return Analysis(res, pairing, design, reference, effects, shares, used, method, sens,
                     paper.table1(res, pairing, n_boot, seed), paper.inertia_comparison(res, pairing),
-                    spec, check, sample, {"bootstrap": n_boot, "seed": seed, "level": level},
+                    spec, sample_spec, check, sample, {"bootstrap": n_boot, "seed": seed, "level": level},
                     notes)

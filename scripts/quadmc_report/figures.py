@@ -41,18 +41,24 @@ def _duration(study: dict) -> float:
 
 
 def gusts(a, outdir: str) -> str:
-    """Fig. 4: eq (18) recomputed from the study; the engine's stored wind where it can be
-    compared (stored |wind| divided by the eq (19) altitude factor)."""
-    spec = a.wind_spec
+    """Fig. 4: eq (18) recomputed from the study (and from the trajectory sample's dispersed
+    wind when it differs); the engine's stored wind where it can be compared (stored |wind|
+    divided by the eq (19) altitude factor)."""
+    spec, sample_spec = a.wind_spec, a.sample_wind_spec
     t = np.linspace(0.0, _duration(a.res.study), 2001)
     fig, ax = plt.subplots(figsize=(7, 3.6))
-    ax.plot(t, wind.gust_speed(t, spec), color="tab:blue", lw=2, label="eq (18), Python")
+    ax.plot(t, wind.gust_speed(t, spec), color="tab:blue", lw=2,
+            label="eq (18), Python, study base")
+    if sample_spec is not None and (sample_spec.gusts, sample_spec.initial_speed) != (
+            spec.gusts, spec.initial_speed):
+        ax.plot(t, wind.gust_speed(t, sample_spec), color="tab:green", lw=1.5,
+                label=f"eq (18), Python, sample {a.trajectory_sample}")
     if a.wind_check is not None:
         sig = a.res.trajectories[a.wind_check["sample"]][a.wind_check["variant"]]
         y = sig["position"][:, 1]
         ok = y > 0.05
         speed = np.linalg.norm(sig["wind_inertial"], axis=1)
-        ax.plot(sig["t"][ok], speed[ok] / wind.profile_factor(y[ok], spec), "--",
+        ax.plot(sig["t"][ok], speed[ok] / wind.profile_factor(y[ok], sample_spec), "--",
                 color="tab:red", lw=1.2,
                 label=f"engine: stored |wind| / (y/y0)^p ({a.wind_check['variant']})")
     ax.set_xlabel("time t [s]")

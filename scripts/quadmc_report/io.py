@@ -26,6 +26,31 @@ def base_config(study: dict) -> dict:
     return base if isinstance(base, dict) else {}
 
 
+def set_pointer(doc, pointer: str, value) -> bool:
+    """Set the value at a JSON pointer (RFC 6901) in place; False (nothing changed) if its
+    parent does not exist -- the canonical base config has every field, so that means a
+    pointer this reader cannot place."""
+    parts = [p.replace("~1", "/").replace("~0", "~") for p in pointer.split("/")[1:]]
+    if not parts:
+        return False
+    node = doc
+    for p in parts[:-1]:
+        if isinstance(node, list) and p.isdigit() and int(p) < len(node):
+            node = node[int(p)]
+        elif isinstance(node, dict) and p in node:
+            node = node[p]
+        else:
+            return False
+    last = parts[-1]
+    if isinstance(node, list) and last.isdigit() and int(last) < len(node):
+        node[int(last)] = value
+    elif isinstance(node, dict):
+        node[last] = value
+    else:
+        return False
+    return True
+
+
 class FormatError(ValueError):
     """The file is not a quadmc results file this reader understands."""
 
@@ -147,6 +172,19 @@ class Results:
         if numeric and set(np.unique(raw).tolist()) <= {float(v) for v in values}:
             return raw.tolist()
         return [values[int(v)] if 0 <= int(v) < len(values) else None for v in raw]
+
+    def sample_config(self, sample: int) -> dict:
+        """The base configuration patched with this sample's parameter values, as the engine
+        builds it (docs/studies.md: a sample patches the base JSON at each pointer)."""
+        import copy
+        config = copy.deepcopy(base_config(self.study))
+        rows = np.flatnonzero(self.sample_id == sample)
+        if rows.size:
+            for name, pointer in self.param_pointers.items():
+                if pointer.startswith("/"):
+                    value = self.resolved_param(name)[rows[0]]
+                    set_pointer(config, pointer, value)
+        return config
 
     def status_name(self, code: int) -> str:
         return self.status_names.get(int(code), f"status {int(code)}")

@@ -150,13 +150,14 @@ def test_report_of_a_real_engine_file(tmp_path):
         pytest.skip(f"engine binary {binary} not built (set QUADMC_BIN or run scripts/test)")
     if not os.path.exists(study):
         pytest.skip("studies/smoke.json absent (written with the study format, issue 4)")
+    probe = subprocess.run([binary, "run", "--help"], capture_output=True, text=True, timeout=60)
+    if probe.returncode != 0:
+        pytest.skip(f"`{binary} run` is not available in this build (issue 5)")
     h5 = tmp_path / "smoke.h5"
     r = subprocess.run([binary, "run", study, "-o", str(h5), "--progress", "none"],
                        capture_output=True, text=True, timeout=600)
-    if r.returncode != 0 and not h5.exists():
-        if "run" in r.stderr and ("not found" in r.stderr or "Subcommand" in r.stderr):
-            pytest.skip(f"`quadmc run` not available yet: {r.stderr.strip()[:200]}")
-        pytest.fail(f"quadmc run failed ({r.returncode}): {r.stderr}")
+    # Exit code 1 means some runs failed; the file is still complete and must be reported.
+    assert h5.exists(), f"quadmc run wrote no file ({r.returncode}): {r.stderr}"
     out = run_cli(h5, "-o", tmp_path / "rep", "--bootstrap", N_BOOT)
     assert out.returncode == 0, out.stderr
     for name in ("report.html", "summary.md", "effects.csv", "variance_shares.csv"):

@@ -52,3 +52,19 @@ def test_check_stored_wind_detects_a_difference():
     spec.gusts[1] = (9.0, 4.0, 5.0)
     assert wind.check_stored_wind(traj["t"], traj["position"], traj["wind_inertial"],
                                   spec)[0] > 0.4
+
+
+def test_sample_config_applies_the_samples_parameters(tmp_path):
+    """A dispersed gust peak reaches the recomputed wind of that sample (the JSON-pointer patch
+    the engine applies), so the stored-wind check compares like with like."""
+    from quadmc_report import io as rio
+    base = {"wind": {"initial_speed": 0.5, "gusts": [{"start": 0, "peak": 1, "duration": 7},
+                                                     {"start": 9, "peak": 4.5, "duration": 5}]}}
+    study = {"name": "w", "description": "", "seed": 1, "base": base, "factors": {}}
+    path = synthetic.write(tmp_path / "w.h5", n_samples=2, variants=synthetic.PAPER_VARIANTS,
+                           params={"peak": ("/wind/gusts/1/peak", [3.0, 2.0])}, study=study)
+    res = rio.load(path)
+    spec = wind.wind_spec({"base": res.sample_config(1)})
+    assert spec.gusts[1] == (9.0, 2.0, 5.0)
+    assert wind.wind_spec(res.study).gusts[1] == (9.0, 4.5, 5.0)  # the base is untouched
+    assert wind.gust_speed(20.0, spec) == pytest.approx(2.0, abs=EXACT)
