@@ -51,7 +51,10 @@ def render(sections, figures: Dict[str, str]) -> str:
         if i == 0:
             parts.append(f"<nav>{nav}</nav>")
         for b in blocks:
-            if b[0] == "p":
+            if b[0] == "p" and b[1].startswith("- "):
+                items = "".join(f"<li>{_inline(x[2:])}</li>" for x in b[1].split("\n"))
+                parts.append(f"<ul>{items}</ul>")
+            elif b[0] == "p":
                 parts.append(f"<p>{_inline(b[1])}</p>")
             elif b[0] == "h3":
                 parts.append(f"<h3>{_inline(b[1])}</h3>")

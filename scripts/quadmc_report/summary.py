@@ -33,6 +33,45 @@ def _header(a) -> list:
                   "the p-values are two-sided t-tests of the paired mean against 0.")]
 
 
+HEADLINE_METRICS = ("rms_velocity_error", "final_position_error", "max_tilt_deg", "energy_J",
+                    "int_sq_position_dev", "e_rotor1")
+
+
+def _findings(a) -> list:
+    """A few plain sentences a reader can take away; every number is also in a table below."""
+    items = []
+    pr = a.pairing
+    items.append(f"{a.res.n_runs} runs, {pr.failed_runs.size} failed; {pr.samples.size} "
+                 f"sample(s) analysed, {pr.excluded.size} excluded because a run failed.")
+    by_metric: Dict[str, list] = {}
+    for e in a.effects:
+        by_metric.setdefault(e.metric, []).append(e)
+    for m in [m for m in HEADLINE_METRICS if m in by_metric]:
+        parts = []
+        for e in by_metric[m][:2]:
+            share = f", {100 * e.share:.0f} % of its variance" if np.isfinite(e.share) else ""
+            ci = f" {_ci(e.ci_low, e.ci_high)}" if np.isfinite(e.ci_low) else ""
+            parts.append(f"{e.term} {e.effect:+.3g}{ci} {e.units}{share}")
+        items.append(f"{m}: " + "; ".join(parts) + ".")
+    if a.table1 is not None:
+        items.append("Table I pattern: " + ", ".join(
+            f"{c.name} {'reproduced' if c.passed else 'NOT reproduced'} ({fmt(c.ours, 3)} vs "
+            f"paper {fmt(c.paper, 3)})" for c in a.table1.checks) + ".")
+    if a.sensitivity_method == "sobol" and a.sensitivity:
+        from .figures import _sensitivity_variant
+        v = _sensitivity_variant(a)
+        for m in [m for m in HEADLINE_METRICS if any(r["metric"] == m for r in a.sensitivity)]:
+            best = max((r for r in a.sensitivity if r["metric"] == m and r["variant"] == v),
+                       key=lambda r: r["ST"], default=None)
+            if best is not None:
+                items.append(f"{m} ({v}): most sensitive to {best['parameter']} "
+                             f"(ST = {best['ST']:.2f}, S1 = {best['S1']:.2f}).")
+    if a.wind_check is not None:
+        items.append(f"Engine wind vs eq (18)-(19) recomputed in Python: max difference "
+                     f"{a.wind_check['max_abs_diff']:.2g} m/s.")
+    return [("p", "- " + "\n- ".join(items))]
+
+
 def _runs(a) -> list:
     res, pr = a.res, a.pairing
     counts = Counter(res.status_name(c) for c in res.status)
@@ -203,7 +242,8 @@ def build(a, figures: Dict[str, str]) -> List[tuple]:
     if a.trajectory_sample is None:
         traj = [("p", "No stored trajectories (the study keeps none; `quadmc rerun` writes "
                       "them).")]
-    sections = [("quadmc factor-ablation report", _header(a)), ("Runs and failures", _runs(a)),
+    sections = [("quadmc factor-ablation report", _header(a)), ("Key findings", _findings(a)),
+                ("Runs and failures", _runs(a)),
                 ("Metrics and parameters", _definitions(a)),
                 ("Table I: rotor-speed differences", _table1(a)),
                 ("Factor effects", _effects(a) + [("img", "effects")]),

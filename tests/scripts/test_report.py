@@ -182,3 +182,15 @@ def test_html_renders_in_headless_chromium(factorial_report, tmp_path):
     assert float(img.std()) > 0.05  # text, tables and plots, not a blank page
     colours = np.unique((img.reshape(-1, 3) * 255).astype(np.uint8), axis=0)
     assert len(colours) > 50  # anti-aliased figures, not only black text on white
+
+
+def test_cli_runs_from_a_directory_with_stdlib_named_files(tmp_path):
+    """quadmc_report has io.py and html.py; run from inside it they must not shadow the
+    standard library (the entry runs Python in isolated mode)."""
+    path = synthetic.write(tmp_path / "s.h5", n_samples=2, variants=synthetic.PAPER_VARIANTS,
+                           trajectory_samples=())
+    r = subprocess.run([REPORT, str(path), "-o", str(tmp_path / "out"), "--bootstrap", "100"],
+                       capture_output=True, text=True, timeout=600,
+                       cwd=os.path.join(ROOT, "scripts", "quadmc_report"))
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "out" / "report.html").exists()
