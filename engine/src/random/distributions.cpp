@@ -131,6 +131,27 @@ std::int64_t IntegerUniform::value(double u) const noexcept {
   return lower + (k > upper - lower ? upper - lower : (k < 0 ? 0 : k));
 }
 
+Support support(const Distribution& d) noexcept {
+  struct Visitor {
+    Support operator()(const Uniform& x) const { return {x.lower, x.upper}; }
+    Support operator()(const Normal& x) const {
+      if (x.sd == 0.0) return {x.mean, x.mean};
+      return {x.lower, x.upper};
+    }
+    Support operator()(const LogNormal& x) const {
+      if (x.sigma == 0.0) return {std::exp(x.mu), std::exp(x.mu)};
+      return {std::numeric_limits<double>::min(), kInf};
+    }
+    Support operator()(const Choice& x) const {
+      return {0.0, static_cast<double>(x.weights.empty() ? 0 : x.weights.size() - 1)};
+    }
+    Support operator()(const IntegerUniform& x) const {
+      return {static_cast<double>(x.lower), static_cast<double>(x.upper)};
+    }
+  };
+  return std::visit(Visitor{}, d);
+}
+
 double quantile(const Distribution& d, double u) noexcept {
   return std::visit([u](const auto& x) { return x.quantile(u); }, d);
 }

@@ -170,3 +170,28 @@ TEST(Distributions, QuantilesAreMonotone) {
 
 }  // namespace
 }  // namespace quadmc::random
+
+namespace quadmc::random {
+namespace {
+
+TEST(Distributions, SupportIsTheHullOfAttainableValues) {
+  EXPECT_EQ(support(Uniform{1, 2}).lo, 1.0);
+  EXPECT_EQ(support(Normal{0, 1, -kInf, 3}).lo, -kInf);
+  EXPECT_EQ(support(Normal{0, 1, -kInf, 3}).hi, 3.0);
+  EXPECT_EQ(support(Normal{5, 0, 0, 1}).hi, 5.0);  // degenerate: the mean
+  EXPECT_GT(support(LogNormal{0, 1}).lo, 0.0);
+  EXPECT_EQ(support(Choice{{1, 1, 1}}).hi, 2.0);
+  EXPECT_EQ(support(IntegerUniform{-4, 9}).lo, -4.0);
+  // Quantiles at the extreme uniforms stay inside the support.
+  for (const Distribution& d : {Distribution{Normal{0, 1, -1, 2}}, Distribution{LogNormal{0, 3}}}) {
+    for (double u : {0x1.0p-54, 0x1.fffffffffffffp-1}) {
+      const double x = quantile(d, u);
+      EXPECT_GE(x, support(d).lo);
+      EXPECT_LE(x, support(d).hi);
+      EXPECT_TRUE(std::isfinite(x));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadmc::random

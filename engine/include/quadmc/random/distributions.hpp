@@ -62,6 +62,13 @@ struct IntegerUniform {
 
 using Distribution = std::variant<Uniform, Normal, LogNormal, Choice, IntegerUniform>;
 
+// Closed hull [lo, hi] of the values a distribution can take (infinite where unbounded; the
+// lognormal's lower end is the smallest positive double).
+struct Support {
+  double lo, hi;
+};
+Support support(const Distribution& d) noexcept;
+
 // The inverse CDF of any distribution at u in (0, 1).
 double quantile(const Distribution& d, double u) noexcept;
 // One draw from the stream: quantile(d, s.uniform_open()).

@@ -35,8 +35,11 @@ class Stream {
   // Uniform on [0, 1) with 53 random bits.
   double uniform() noexcept { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
   // Uniform on (0, 1): never 0, for logarithms.
+  // The top word would round (2^53 - 1 + 0.5) up to exactly 1: it maps to 1 - 2^-53 instead,
+  // which changes no other value.
   double uniform_open() noexcept {
-    return (static_cast<double>(next_u64() >> 11) + 0.5) * 0x1.0p-53;
+    const double u = (static_cast<double>(next_u64() >> 11) + 0.5) * 0x1.0p-53;
+    return u < 1.0 ? u : 0x1.fffffffffffffp-1;
   }
   // Standard normal deviate (Box-Muller, both values used in turn).
   double normal() noexcept;

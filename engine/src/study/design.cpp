@@ -1,0 +1,111 @@
+#include "quadmc/study/design.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "quadmc/random/sobol.hpp"
+#include "quadmc/random/stream.hpp"
+
+namespace quadmc::study {
+
+namespace {
+
+struct LhsState {
+  std::vector<std::vector<std::uint64_t>> perm;  // perm[j][r]: stratum of row r in dimension j
+};
+
+std::uint64_t below(random::Stream& s, std::uint64_t n) {
+  // floor(u n) with 53-bit u: bias below 2^-53 n, deterministic everywhere.
+  const auto k = static_cast<std::uint64_t>(s.uniform() * static_cast<double>(n));
+  return k < n ? k : n - 1;
+}
+
+}  // namespace
+
+Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed)
+    : kind_(kind), samples_(samples), dims_(dimensions), seed_(seed) {
+  if (dimensions > max_dimensions(kind))
+    throw std::invalid_argument("design supports at most " + std::to_string(max_dimensions(kind)) +
+                                " random parameters");
+  switch (kind) {
+    case DesignKind::random:
+      break;
+    case DesignKind::lhs: {
+      auto st = std::make_shared<LhsState>();
+      st->perm.resize(dims_);
+      for (std::size_t j = 0; j < dims_; ++j) {
+        auto& p = st->perm[j];
+        p.resize(samples_);
+        std::iota(p.begin(), p.end(), std::uint64_t{0});
+        random::Stream s(seed_, j, random::Purpose::lhs_permutation);
+        for (std::uint64_t i = samples_; i > 1; --i) std::swap(p[i - 1], p[below(s, i)]);
+      }
+      state_ = st;
+      break;
+    }
+    case DesignKind::sobol:
+      if (dims_ > 0) state_ = std::make_shared<random::Sobol>(static_cast<unsigned>(dims_));
+      break;
+    case DesignKind::saltelli:
+      if (dims_ > 0) state_ = std::make_shared<random::Sobol>(static_cast<unsigned>(2 * dims_));
+      break;
+  }
+}
+
+std::size_t Design::max_dimensions(DesignKind kind) noexcept {
+  switch (kind) {
+    case DesignKind::sobol:
+      return random::Sobol::kMaxDimensions;
+    case DesignKind::saltelli:
+      return random::Sobol::kMaxDimensions / 2;
+    default:
+      return 1000;
+  }
+}
+
+std::uint64_t Design::rows() const noexcept {
+  return kind_ == DesignKind::saltelli ? samples_ * (dims_ + 2) : samples_;
+}
+
+void Design::point(std::uint64_t row, std::span<double> u) const {
+  if (u.size() != dims_) throw std::invalid_argument("Design::point: wrong dimension");
+  if (row >= rows()) throw std::out_of_range("Design::point: row out of range");
+  switch (kind_) {
+    case DesignKind::random:
+      throw std::logic_error("Design::point: the random design is drawn per sample");
+    case DesignKind::lhs: {
+      const auto& st = *static_cast<const LhsState*>(state_.get());
+      random::Stream s(seed_, row, random::Purpose::lhs_jitter);
+      const double n = static_cast<double>(samples_);
+      for (std::size_t j = 0; j < dims_; ++j)
+        // (n - 1 + u) / n can round up to 1: keep the point inside the open cube.
+        u[j] = std::fmin((static_cast<double>(st.perm[j][row]) + s.uniform_open()) / n,
+                         0x1.fffffffffffffp-1);
+      break;
+    }
+    case DesignKind::sobol: {
+      const auto& sob = *static_cast<const random::Sobol*>(state_.get());
+      for (std::size_t j = 0; j < dims_; ++j)
+        u[j] = sob.coordinate(row + 1, static_cast<unsigned>(j));
+      break;
+    }
+    case DesignKind::saltelli: {
+      const auto& sob = *static_cast<const random::Sobol*>(state_.get());
+      const std::uint64_t i = row / (dims_ + 2), m = row % (dims_ + 2);
+      for (std::size_t j = 0; j < dims_; ++j) {
+        // Column j comes from B in the B row and in AB^(j+1), from A otherwise.
+        const bool from_b = (m == dims_ + 1) || (m == j + 1);
+        u[j] = sob.coordinate(i + 1, static_cast<unsigned>(from_b ? dims_ + j : j));
+      }
+      break;
+    }
+  }
+}
+
+void Design::random_point(std::uint64_t sample, std::span<double> u) const {
+  random::Stream s(seed_, sample, random::Purpose::parameters);
+  for (auto& x : u) x = s.uniform_open();
+}
+
+}  // namespace quadmc::study

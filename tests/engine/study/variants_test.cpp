@@ -1,0 +1,87 @@
+#include "quadmc/study/variants.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace quadmc::study {
+namespace {
+
+using nlohmann::json;
+
+VariantSet ok(const json& j) {
+  std::vector<config::Issue> issues;
+  auto v = read_variants(j, issues, "/factors");
+  EXPECT_TRUE(issues.empty()) << config::format_issues(issues);
+  return v;
+}
+
+std::vector<config::Issue> bad(const json& j) {
+  std::vector<config::Issue> issues;
+  (void)read_variants(j, issues, "/factors");
+  return issues;
+}
+
+TEST(Variants, FullFactorialHasTwoToTheNDistinctVariants) {
+  const auto v = ok(json{{"full_factorial", {"gyro", "centripetal", "drag", "wind"}}});
+  ASSERT_EQ(v.variants.size(), 16u);
+  EXPECT_EQ(v.variants[0].name, "simplified");
+  EXPECT_EQ(v.variants[0].factors, Factors{});
+  EXPECT_EQ(v.reference, 0u);
+  EXPECT_EQ(v.variants[1].name, "gyro");
+  EXPECT_EQ(v.variants[5].name, "gyro+drag");  // bits 0 and 2
+  EXPECT_EQ(v.variants[15].name, "gyro+centripetal+drag+wind");
+  std::set<std::string> names;
+  for (const auto& x : v.variants) {
+    names.insert(x.name);
+    EXPECT_FALSE(x.factors.rotor_inertia);
+  }
+  EXPECT_EQ(names.size(), 16u);
+}
+
+TEST(Variants, OneAtATimeIsTheReferencePlusEachToggleAlone) {
+  const auto v = ok(json{{"one_at_a_time", {"wind", "gyro"}}});
+  ASSERT_EQ(v.variants.size(), 3u);
+  EXPECT_EQ(v.variants[0].name, "simplified");
+  EXPECT_EQ(v.variants[1].name, "wind");
+  EXPECT_TRUE(v.variants[2].factors.gyro);
+  EXPECT_FALSE(v.variants[2].factors.wind);
+}
+
+TEST(Variants, ExplicitVariantsAndNamedReference) {
+  const auto v =
+      ok(json{{"variants",
+               {{"simplified", json::object()},
+                {"no_friction", {{"gyro", true}, {"centripetal", true}}},
+                {"full", {{"gyro", true}, {"centripetal", true}, {"drag", true}, {"wind", true}}}}},
+              {"reference", "no_friction"}});
+  ASSERT_EQ(v.variants.size(), 3u);
+  EXPECT_EQ(v.variants[v.reference].name,
+            "no_friction");  // ordered by name: full, no_friction, simplified
+  EXPECT_EQ(v.variants[0].name, "full");
+  EXPECT_TRUE(v.variants[0].factors.wind);
+  EXPECT_EQ(variant_name(v.variants[0].factors), "gyro+centripetal+drag+wind");
+}
+
+TEST(Variants, ErrorsNameThePointer) {
+  auto i = bad(json{{"full_factorial", {"gyro", "gyro"}}, {"one_at_a_time", {"drag"}}});
+  EXPECT_EQ(i.size(), 2u);
+  i = bad(json{{"variants", {{"a", {{"gyro", true}}}, {"b", {{"gyro", true}}}}}});
+  ASSERT_FALSE(i.empty());  // duplicates, and no all-off variant for the default reference
+  bool dup = false, ref = false;
+  for (const auto& x : i) {
+    dup = dup || x.pointer == "/factors/variants/b";
+    ref = ref || x.pointer == "/factors/reference";
+  }
+  EXPECT_TRUE(dup && ref);
+  i = bad(json{{"one_at_a_time", {"drag"}}, {"reference", "drgg"}});
+  ASSERT_EQ(i.size(), 1u);
+  EXPECT_EQ(i[0].pointer, "/factors/reference");
+  EXPECT_NE(i[0].message.find("did you mean \"drag\""), std::string::npos);
+  i = bad(json{{"full_factorial", {"gyro", "frition"}}});
+  ASSERT_EQ(i.size(), 1u);
+  EXPECT_EQ(i[0].pointer, "/factors/full_factorial/1");
+}
+
+}  // namespace
+}  // namespace quadmc::study
