@@ -74,6 +74,16 @@ inline constexpr double kQuadraticDifference = 1e-7;
 inline constexpr double kSecondDifference = 1e-8;
 
 // --- flight (engine/src/flight) -------------------------------------------------------------
+// Closed-loop hover 10 s after take-off: the slowest pole (-2 rad/s, yaw) has decayed the
+// take-off transient by e^-20; what is left is round-off, measured < 1e-10.
+inline constexpr double kHoverEquilibrium = 1e-6;
+// Velocity tracking of the paper manoeuvre after 6 s (RMS of |V - V_d|, m/s): the placed poles
+// leave |s^3/P(s)| ~ 0.015 per axis at 1 rad/s, drag and the P-only vertical loop add a steady
+// vertical error; measured 0.039 / 0.035 / 0.054 (simplified / C,G / full). 0.08 flags a loop
+// that lags or rings, far below the 1 m/s command amplitude.
+inline constexpr double kTrackingRms = 0.08;
+// Hover at 1 m "within 2 cm by t = 5 s" (issue 3's acceptance bound, m); measured < 1e-4.
+inline constexpr double kHoverAltitude = 0.02;
 
 // --- study (engine/src/study) ---------------------------------------------------------------
 // Normal quantile (AS 241, ~1e-16 relative) against scipy's ndtri (Cephes, also ~1e-16): both

@@ -68,7 +68,19 @@ struct Limits {
   int check_every = 1000;
 };
 
-// Fly one flight. `turbulence` may be null when the config has turbulence off.
+// Integrator steps per control update, round(1 / (rate_hz dt)). Throws std::invalid_argument
+// unless dt > 0 and the ratio is an integer >= 1 to 1e-9 relative: the controller then updates
+// exactly on its clock and the zero-order hold spans whole integrator steps.
+long control_ratio(const FlightConfig& cfg);
+
+// Integrator steps of the whole scenario, round(duration / dt); throws unless an integer to 1e-9.
+long scenario_steps(const FlightConfig& cfg);
+
+// Fly one flight. Never throws: an exception inside becomes Status::error with its message.
+// Turbulence (cfg.wind.turbulence.enabled) is stepped whether or not factors.wind is on, so every
+// variant of a sample draws the same normals; `turbulence` must then be non-null.
+// Observers see on_start (t = 0, before the first update), on_step after every integrator step
+// (t = dt, 2 dt, ...), and on_finish with the outcome.
 Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* turbulence,
             std::span<Observer* const> observers, const Limits& limits = {});
 

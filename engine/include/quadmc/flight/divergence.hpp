@@ -1,0 +1,18 @@
+#pragma once
+// Divergence detection after each step: a non-finite state, a speed, body rate or distance
+// beyond `Limits`, or the rotor axis (body Y) tilted beyond 90 degrees from Yg.
+
+#include "quadmc/flight/flight.hpp"
+#include "quadmc/model/state.hpp"
+
+namespace quadmc::flight {
+
+struct Verdict {
+  Status status = Status::ok;
+  const char* what = "";  // which check failed (static text, no allocation)
+  double value = 0.0;     // the offending value
+};
+
+Verdict check_divergence(const model::StateVector& x, const Limits& limits);
+
+}  // namespace quadmc::flight

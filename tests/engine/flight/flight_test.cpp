@@ -1,0 +1,168 @@
+// The flight loop's mechanics: observers, zero-order hold timing, errors as statuses, hover
+// equilibrium in closed loop, turbulence draws shared by variants.
+#include "quadmc/flight/flight.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "quadmc/control/linearisation.hpp"
+#include "recorder.hpp"
+#include "support/tolerance.hpp"
+
+namespace quadmc::flight {
+namespace {
+
+using test::tol;
+namespace tl = test::tolerance;
+using testing::Recorder;
+
+TEST(Flight, ObserverSeesEveryStepInOrder) {
+  FlightConfig cfg;
+  cfg.scenario.duration = 6.0;
+  Recorder a, b;
+  Observer* obs[] = {&a, &b};
+  const Outcome o = fly(cfg, testing::full(), nullptr, obs);
+  ASSERT_EQ(o.status, Status::ok) << o.message;
+  EXPECT_EQ(o.steps, 6000);
+  EXPECT_EQ(o.end_time, 6.0);
+  EXPECT_TRUE(o.message.empty());
+  for (const Recorder* r : {&a, &b}) {
+    EXPECT_EQ(r->starts, 1);
+    EXPECT_EQ(r->finishes, 1);
+    EXPECT_EQ(r->outcome.steps, o.steps);
+    EXPECT_EQ(r->initial.t, 0.0);
+    ASSERT_EQ(static_cast<long>(r->samples.size()), o.steps);
+    for (std::size_t n = 0; n < r->samples.size(); ++n) {
+      ASSERT_EQ(r->samples[n].t, static_cast<double>(n + 1) * cfg.integrator.dt);
+    }
+  }
+  // Every field is filled: during the manoeuvre with the full model none of them is zero.
+  const auto& s = a.samples[5500];
+  EXPECT_TRUE(s.maneuvering);
+  EXPECT_GT(s.position.norm(), 0.0);
+  EXPECT_GT(s.velocity_body.norm(), 0.0);
+  EXPECT_GT(s.euler.norm(), 0.0);
+  EXPECT_GT(s.omega.norm(), 0.0);
+  EXPECT_GT(s.wind.norm(), 0.0);
+  EXPECT_GT(s.desired.norm(), 0.0);
+  EXPECT_GT((s.velocity_inertial - s.velocity_body).norm(), 0.0);  // rotated, not copied
+  for (int k = 0; k < kRotors; ++k) {
+    EXPECT_GT(s.w[k], 0.0);
+    EXPECT_GT(s.w_cmd[k], 0.0);
+    EXPECT_GT(s.current[k], 0.0);
+    EXPECT_GT(s.voltage[k], 0.0);
+  }
+  EXPECT_FALSE(a.samples[4000].maneuvering);
+}
+
+// Commands change only at control updates: the update at t = n dt (n a multiple of the ratio)
+// is held over steps n .. n + ratio - 1, i.e. the samples at t = (n+1) dt .. (n+ratio) dt.
+TEST(Flight, CommandsAreHeldBetweenControlUpdates) {
+  for (double rate : {100.0, 50.0, 250.0}) {
+    FlightConfig cfg;
+    cfg.scenario.duration = 7.0;
+    cfg.controller.rate_hz = rate;
+    const long ratio = control_ratio(cfg);
+    EXPECT_EQ(ratio, std::lround(1.0 / (rate * cfg.integrator.dt)));
+    Recorder rec;
+    ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), rec).status, Status::ok);
+    long changes = 0;
+    for (std::size_t n = 1; n < rec.samples.size(); ++n) {
+      const bool changed = rec.samples[n].w_cmd != rec.samples[n - 1].w_cmd;
+      if (n % ratio != 0) {
+        ASSERT_FALSE(changed) << "rate " << rate << " step " << n;
+      }
+      changes += changed ? 1 : 0;
+    }
+    // ... and they do change at (almost) every update while manoeuvring.
+    EXPECT_GT(changes, static_cast<long>(0.9 * 7.0 * rate) - 1) << rate;
+  }
+}
+
+TEST(Flight, ConfigurationErrorsBecomeStatusError) {
+  FlightConfig cfg;
+  cfg.controller.rate_hz = 300.0;  // 3.33 steps per update
+  Recorder rec;
+  Outcome o = testing::fly_recorded(cfg, testing::full(), rec);
+  EXPECT_EQ(o.status, Status::error);
+  EXPECT_NE(o.message.find("rate_hz"), std::string::npos) << o.message;
+  EXPECT_EQ(rec.finishes, 1);
+
+  cfg = FlightConfig{};
+  cfg.wind.turbulence.enabled = true;  // but no stream
+  o = testing::fly_recorded(cfg, testing::full(), rec);
+  EXPECT_EQ(o.status, Status::error);
+  EXPECT_NE(o.message.find("turbulence"), std::string::npos) << o.message;
+
+  cfg = FlightConfig{};
+  cfg.controller.horizontal_poles[0] = 1.0;
+  o = testing::fly_recorded(cfg, testing::full(), rec);
+  EXPECT_EQ(o.status, Status::error);
+  EXPECT_NE(o.message.find("horizontal_poles[0]"), std::string::npos) << o.message;
+}
+
+TEST(Flight, CallerCanStopTheFlight) {
+  FlightConfig cfg;
+  Limits lim;
+  int calls = 0;
+  lim.stop_ctx = &calls;
+  lim.check_every = 500;
+  lim.should_stop = [](void* ctx) { return ++*static_cast<int*>(ctx) >= 3; };
+  Recorder rec;
+  const Outcome o = testing::fly_recorded(cfg, testing::full(), rec, nullptr, lim);
+  EXPECT_EQ(o.status, Status::timeout);
+  EXPECT_EQ(o.steps, 1500);
+  EXPECT_EQ(calls, 3);
+}
+
+// Hover only: after take-off the closed loop settles on the equilibrium of the model, y = y_d,
+// V = 0, level, every rotor at w_h = sqrt(m g / 4 b) (bldc: the feedforward makes w = w_d).
+TEST(Flight, HoverEquilibriumInClosedLoop) {
+  for (MotorModel motor : {MotorModel::bldc, MotorModel::ideal}) {
+    FlightConfig cfg;
+    cfg.motor.model = motor;
+    cfg.scenario.duration = 12.0;
+    cfg.scenario.maneuver_start = 100.0;  // never
+    Recorder rec;
+    ASSERT_EQ(testing::fly_recorded(cfg, testing::no_friction(), rec).status, Status::ok);
+    const double wh = control::linearise_hover(cfg.vehicle).hover_speed;
+    for (std::size_t n = 10000; n < rec.samples.size(); ++n) {
+      const auto& s = rec.samples[n];
+      ASSERT_NEAR(s.position.y(), 1.0, tol(tl::kHoverEquilibrium)) << s.t;
+      ASSERT_NEAR(s.velocity_inertial.norm(), 0.0, tol(tl::kHoverEquilibrium)) << s.t;
+      ASSERT_NEAR(s.euler.norm(), 0.0, tol(tl::kHoverEquilibrium)) << s.t;
+      for (int k = 0; k < kRotors; ++k) {
+        ASSERT_NEAR(s.w[k], wh, tol(tl::kHoverEquilibrium) * wh) << s.t;
+      }
+    }
+  }
+}
+
+// Common random numbers: turbulence draws the same normals per step whatever the factors, and
+// with the wind factor on it changes the flight.
+TEST(Flight, TurbulenceDrawsAreSharedByVariants) {
+  FlightConfig cfg;
+  cfg.scenario.duration = 8.0;
+  cfg.wind.turbulence.enabled = true;
+  random::Stream s_full(7, 3, random::Purpose::turbulence);
+  random::Stream s_simple(7, 3, random::Purpose::turbulence);
+  Recorder r_full, r_simple, r_calm;
+  ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), r_full, &s_full).status, Status::ok);
+  ASSERT_EQ(testing::fly_recorded(cfg, testing::simplified(), r_simple, &s_simple).status,
+            Status::ok);
+  EXPECT_EQ(s_full.words_drawn(), s_simple.words_drawn());
+  EXPECT_GT(s_full.words_drawn(), 0u);
+  cfg.wind.turbulence.enabled = false;
+  ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), r_calm).status, Status::ok);
+  EXPECT_NE(r_full.samples.back().state, r_calm.samples.back().state);
+  // The same seed replays bit for bit.
+  cfg.wind.turbulence.enabled = true;
+  random::Stream again(7, 3, random::Purpose::turbulence);
+  Recorder r_again;
+  ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), r_again, &again).status, Status::ok);
+  EXPECT_EQ(r_again.samples.back().state, r_full.samples.back().state);
+}
+
+}  // namespace
+}  // namespace quadmc::flight
