@@ -260,7 +260,8 @@ void set_attr(hid_t obj, const std::string& name, std::int64_t value) {
 void set_attr(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
   Handle t = vl_string_type();
   const hsize_t n = values.size();
-  Handle s(H5Screate_simple(1, &n, nullptr), H5Sclose, "attribute space");
+  // An empty list is a null dataspace (a zero-length simple one cannot be read back).
+  Handle s(n ? H5Screate_simple(1, &n, nullptr) : H5Screate(H5S_NULL), H5Sclose, "attribute space");
   std::vector<const char*> ptrs;
   for (const auto& v : values) ptrs.push_back(v.c_str());
   Handle a = attribute_for_write(obj, name, t, s);
@@ -311,8 +312,10 @@ std::vector<std::string> attr_strings(hid_t obj, const std::string& name) {
   Handle ft(H5Aget_type(a), H5Tclose, "type of " + name);
   if (H5Tget_class(ft) != H5T_STRING) throw Error("attribute " + name + " is not a string");
   Handle space(H5Aget_space(a), H5Sclose, "attribute space");
-  const auto n = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  const auto npoints = H5Sget_simple_extent_npoints(space);
+  const auto n = static_cast<std::size_t>(npoints > 0 ? npoints : 0);
   std::vector<std::string> out(n);
+  if (n == 0) return out;
   if (H5Tis_variable_str(ft) > 0) {
     Handle t = vl_string_type();
     std::vector<char*> ptrs(n, nullptr);

@@ -1,0 +1,46 @@
+#pragma once
+// The batch driver: runs a list of samples on a oneTBB arena (one task per sample) and hands the
+// finished samples, in batches, to one sink on the calling thread -- the only thread that touches
+// HDF5 (Debian's HDF5 is not thread-safe). The sample function is injected, so the driver's
+// durability and determinism are testable without physics.
+//
+// Results never depend on scheduling: every sample is a pure function of its index, and the sink
+// writes rows by run_id; only the grouping into batches depends on timing.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "quadmc/io/results.hpp"
+#include "quadmc/runner/progress.hpp"
+
+namespace quadmc::runner {
+
+// Flies one sample; std::nullopt when it was interrupted (the sample is then not written).
+using SampleFunction = std::function<std::optional<io::SampleRows>(std::uint64_t sample)>;
+using Sink = std::function<void(std::span<const io::SampleRows>)>;
+
+struct BatchOptions {
+  int threads = 0;                               // 0: all hardware threads
+  std::size_t flush_samples = 64;                // flush after this many finished samples ...
+  double flush_seconds = 5.0;                    // ... or this long after the previous flush
+  const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT): stop starting samples
+};
+
+struct BatchSummary {
+  std::uint64_t samples_done = 0;
+  std::uint64_t runs_done = 0;
+  std::uint64_t runs_failed = 0;  // status != ok
+  bool interrupted = false;
+};
+
+BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunction& fly,
+                       const Sink& sink, const BatchOptions& options, Progress* progress);
+
+// The number of threads `threads` means (0: all).
+int resolve_threads(int threads);
+
+}  // namespace quadmc::runner

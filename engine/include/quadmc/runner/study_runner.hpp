@@ -1,0 +1,52 @@
+#pragma once
+// `quadmc run` as a library call: a study -> NAME.h5, through NAME.h5.partial (resumable), on a
+// oneTBB arena, with progress, shards and clean interruption.
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include "quadmc/io/results.hpp"
+#include "quadmc/runner/progress.hpp"
+#include "quadmc/runner/shard.hpp"
+#include "quadmc/study/study.hpp"
+
+namespace quadmc::runner {
+
+struct RunOptions {
+  std::filesystem::path output;  // NAME.h5
+  int threads = 0;               // 0: all
+  bool resume = false;           // continue NAME.h5.partial
+  bool force = false;            // replace an existing NAME.h5 / NAME.h5.partial
+  Shard shard;
+  ProgressMode progress = ProgressMode::automatic;
+  std::size_t flush_samples = 64;
+  double flush_seconds = 5.0;
+  const std::atomic<bool>* interrupt = nullptr;
+  std::ostream* log = nullptr;  // progress and messages (std::cerr when null)
+};
+
+struct RunReport {
+  std::uint64_t samples_total = 0;    // in this shard
+  std::uint64_t samples_skipped = 0;  // already done (resume)
+  std::uint64_t runs_done = 0;        // flown now
+  std::uint64_t runs_failed = 0;      // status != ok, over the whole file
+  bool interrupted = false;
+  std::filesystem::path partial;  // set when interrupted
+};
+
+std::filesystem::path partial_path(const std::filesystem::path& output);
+
+// The file's fixed content: provenance, variants, parameter values, metric specs, empty rows.
+io::Results make_skeleton(const study::Study& s, const Shard& shard);
+
+// Indices into metric_specs() of the metrics the study asks for (all when it lists none).
+std::vector<std::size_t> selected_metrics(const study::Study& s);
+
+// Throws std::runtime_error (existing output without --force, a partial file of another study,
+// ...) before any flight starts.
+RunReport run_study(const study::Study& s, const RunOptions& options);
+
+}  // namespace quadmc::runner

@@ -1,0 +1,156 @@
+#include "quadmc/runner/study_runner.hpp"
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include <iostream>
+#include <stdexcept>
+
+#include "quadmc/flight/flight.hpp"
+#include "quadmc/io/sha256.hpp"
+#include "quadmc/runner/batch.hpp"
+#include "quadmc/runner/sample_flight.hpp"
+#include "quadmc/version.hpp"
+
+namespace quadmc::runner {
+namespace fs = std::filesystem;
+
+fs::path partial_path(const fs::path& output) {
+  return fs::path(output.string() + ".partial");
+}
+
+std::vector<std::size_t> selected_metrics(const study::Study& s) {
+  std::vector<std::size_t> idx;
+  if (s.outputs.metrics.empty())
+    for (std::size_t m = 0; m < kMetricCount; ++m) idx.push_back(m);
+  else
+    for (const auto& name : s.outputs.metrics) idx.push_back(metric_by_name(name));
+  return idx;
+}
+
+io::Results make_skeleton(const study::Study& s, const Shard& shard) {
+  io::Results r;
+  r.engine_version = kEngineVersion;
+  r.git_commit = kGitCommit;
+  r.study_name = s.name;
+  r.study_json = s.canonical.dump();
+  r.study_sha256 = io::sha256_hex(r.study_json);
+  r.seed = s.seed;
+  r.shard = shard.str();
+  r.sample_count = s.sample_count();
+  for (const auto& v : s.variants) r.variants.push_back({v.name, v.factors});
+  r.reference_variant = static_cast<std::uint32_t>(s.reference_variant);
+  for (const char* n : flight::kStatusNames) r.status_names.emplace_back(n);
+  r.trajectory_samples = s.outputs.trajectory_samples;
+  for (const auto m : selected_metrics(s)) r.metric_specs.push_back(metric_specs()[m]);
+  const std::uint64_t V = s.variants.size();
+  for (const auto& p : s.parameters) r.params.push_back({p.name, p.pointer, p.describe(), {}});
+  for (auto& p : r.params) p.values.reserve(r.sample_count * V);
+  for (std::uint64_t k = 0; k < r.sample_count; ++k) {
+    const auto values = study::sample_values(s, k);
+    for (std::size_t j = 0; j < r.params.size(); ++j)
+      r.params[j].values.insert(r.params[j].values.end(), V, values.at(j));
+  }
+  io::allocate_rows(r);
+  return r;
+}
+
+RunReport run_study(const study::Study& s, const RunOptions& o) {
+  std::ostream& log = o.log ? *o.log : std::cerr;
+  const fs::path partial = partial_path(o.output);
+  RunReport report;
+
+  if (fs::exists(o.output) && !o.force) {
+    if (o.resume && !fs::exists(partial)) {
+      log << o.output.string() << " is already complete: nothing to resume\n";
+      return report;
+    }
+    if (!o.resume)
+      throw std::runtime_error(o.output.string() +
+                               " exists: use --force to replace it, or choose another -o");
+  }
+  const io::Results skeleton = make_skeleton(s, o.shard);
+  std::optional<io::PartialFile> file;
+  if (fs::exists(partial)) {
+    if (o.resume) {
+      file.emplace(io::PartialFile::open(partial));
+      const auto& c = file->contents();
+      if (c.study_sha256 != skeleton.study_sha256)
+        throw std::runtime_error(partial.string() + " belongs to another study (study_sha256 " +
+                                 c.study_sha256 + ", this study " + skeleton.study_sha256 +
+                                 "): use --force to start over");
+      if (c.shard != skeleton.shard)
+        throw std::runtime_error(partial.string() + " was started as shard " + c.shard + ", not " +
+                                 skeleton.shard);
+      if (c.git_commit != skeleton.git_commit || c.engine_version != skeleton.engine_version)
+        throw std::runtime_error(partial.string() + " was started by engine " + c.engine_version +
+                                 " (" + c.git_commit +
+                                 "); resuming with another build would "
+                                 "mix results: use --force to start over");
+    } else if (o.force) {
+      fs::remove(partial);
+      fs::remove_all(io::PartialFile::side_dir(partial));
+    } else {
+      throw std::runtime_error(partial.string() +
+                               " exists (an interrupted run): use --resume to continue it or "
+                               "--force to start over");
+    }
+  }
+  if (!file) file.emplace(io::PartialFile::create(partial, skeleton));
+
+  std::vector<std::uint64_t> todo;
+  for (const auto k : shard_samples(o.shard, s.sample_count())) {
+    ++report.samples_total;
+    if (file->contents().sample_done(k))
+      ++report.samples_skipped;
+    else
+      todo.push_back(k);
+  }
+  if (report.samples_skipped)
+    log << "resuming " << partial.string() << ": " << report.samples_skipped << " of "
+        << report.samples_total << " samples already done\n";
+
+  const auto metric_idx = selected_metrics(s);
+  std::vector<bool> keep(s.sample_count(), false);
+  for (const auto k : s.outputs.trajectory_samples)
+    if (k < keep.size()) keep[k] = true;
+  tbb::enumerable_thread_specific<SampleScratch> scratch;
+  SampleFunction fly = [&](std::uint64_t k) -> std::optional<io::SampleRows> {
+    SampleOptions so;
+    so.keep_trajectories = keep[k];
+    so.decimation = s.outputs.trajectory_decimation;
+    so.run_time_limit_s = s.outputs.run_time_limit_s;
+    so.interrupt = o.interrupt;
+    auto rows = fly_sample(s, k, so, scratch.local());
+    if (rows)
+      for (auto& run : rows->runs) {
+        std::vector<double> sel;
+        for (const auto m : metric_idx) sel.push_back(run.metrics[m]);
+        run.metrics = std::move(sel);
+      }
+    return rows;
+  };
+  Sink sink = [&](std::span<const io::SampleRows> batch) { file->write(batch); };
+  BatchOptions bo;
+  bo.threads = o.threads;
+  bo.flush_samples = o.flush_samples;
+  bo.flush_seconds = o.flush_seconds;
+  bo.interrupt = o.interrupt;
+  Progress progress(o.progress, todo.size() * s.variants.size(), log);
+  const BatchSummary b = run_batch(todo, fly, sink, bo, &progress);
+  report.runs_done = b.runs_done;
+  for (const auto k : shard_samples(o.shard, s.sample_count()))
+    for (std::size_t v = 0; v < s.variants.size(); ++v) {
+      const auto st = file->contents().status[k * s.variants.size() + v];
+      if (st != 0 && st != io::kStatusNotRun) ++report.runs_failed;
+    }
+  if (b.interrupted) {
+    file->close();
+    report.interrupted = true;
+    report.partial = partial;
+    return report;
+  }
+  file->finalize(o.output);
+  return report;
+}
+
+}  // namespace quadmc::runner

@@ -1,0 +1,155 @@
+#include "quadmc/runner/batch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "quadmc/random/stream.hpp"
+
+namespace quadmc::runner {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr std::uint64_t kSamples = 40;
+constexpr std::uint32_t kVariants = 2;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::path(QUADMC_BINARY_DIR) / "test-scratch" / "runner";
+  fs::create_directories(dir);
+  fs::remove(dir / name);
+  fs::remove(dir / (name + ".partial"));
+  fs::remove_all(dir / (name + ".partial.d"));
+  return dir / name;
+}
+
+io::Results skeleton() {
+  io::Results r;
+  r.engine_version = "test";
+  r.git_commit = "test";
+  r.study_json = "{}";
+  r.study_sha256 = "x";
+  r.sample_count = kSamples;
+  r.variants = {{"simplified", {}}, {"gyro", {true}}};
+  r.status_names = {"ok", "diverged"};
+  r.metric_specs = {{"a", "1", "a"}, {"b", "1", "b"}};
+  io::allocate_rows(r);
+  return r;
+}
+
+// A stand-in for a flight: a pure function of the sample index that takes a sample-dependent
+// time, so completion order differs from index order and between thread counts.
+std::optional<io::SampleRows> fake_sample(std::uint64_t k) {
+  random::Stream rng(7, k, random::Purpose::test);
+  std::this_thread::sleep_for(std::chrono::microseconds(200 + rng.next_u64() % 3000));
+  io::SampleRows s;
+  s.sample = k;
+  for (std::uint32_t v = 0; v < kVariants; ++v) {
+    io::RunRow r;
+    r.status = (k % 7 == 3 && v == 1) ? 1 : 0;
+    r.message = r.status ? "diverged" : "";
+    r.wall_time_s = 1e-3;
+    r.metrics = {rng.normal(), rng.uniform()};
+    s.runs.push_back(r);
+  }
+  return s;
+}
+
+io::Results run_all(const fs::path& out, int threads, std::size_t flush) {
+  auto file = io::PartialFile::create(fs::path(out.string() + ".partial"), skeleton());
+  std::vector<std::uint64_t> samples;
+  for (std::uint64_t k = 0; k < kSamples; ++k) samples.push_back(k);
+  BatchOptions o;
+  o.threads = threads;
+  o.flush_samples = flush;
+  const auto summary = run_batch(
+      samples, fake_sample, [&](std::span<const io::SampleRows> b) { file.write(b); }, o, nullptr);
+  EXPECT_EQ(summary.samples_done, kSamples);
+  EXPECT_EQ(summary.runs_done, kSamples * kVariants);
+  EXPECT_EQ(summary.runs_failed, 6u);  // k = 3, 10, 17, 24, 31, 38
+  EXPECT_FALSE(summary.interrupted);
+  file.finalize(out);
+  return io::read_results(out);
+}
+
+TEST(Batch, OneAndTwoThreadsGiveIdenticalDatasets) {
+  const auto a = run_all(scratch("t1.h5"), 1, 5);
+  const auto b = run_all(scratch("t2.h5"), 2, 3);
+  EXPECT_TRUE(io::differences(a, b).empty()) << ::testing::PrintToString(io::differences(a, b));
+  for (auto d : a.done) EXPECT_EQ(d, 1);
+}
+
+TEST(Batch, InterruptFlushesWhatIsDoneAndResumeCompletesIdentically) {
+  const auto reference = run_all(scratch("whole.h5"), 2, 64);
+  const fs::path out = scratch("interrupted.h5");
+  const fs::path partial(out.string() + ".partial");
+  std::atomic<bool> stop{false};
+  std::atomic<int> started{0};
+  {
+    auto file = io::PartialFile::create(partial, skeleton());
+    std::vector<std::uint64_t> samples;
+    for (std::uint64_t k = 0; k < kSamples; ++k) samples.push_back(k);
+    BatchOptions o;
+    o.threads = 2;
+    o.flush_samples = 4;
+    o.interrupt = &stop;
+    auto fly = [&](std::uint64_t k) -> std::optional<io::SampleRows> {
+      if (++started == 15) stop = true;        // like Ctrl-C part-way through
+      if (stop && k % 2) return std::nullopt;  // a flight cut short is not written
+      return fake_sample(k);
+    };
+    const auto s = run_batch(
+        samples, fly, [&](std::span<const io::SampleRows> b) { file.write(b); }, o, nullptr);
+    EXPECT_TRUE(s.interrupted);
+    EXPECT_LT(s.samples_done, kSamples);
+    EXPECT_GT(s.samples_done, 0u);
+  }
+  // Resume: reopen, run only what is missing.
+  auto file = io::PartialFile::open(partial);
+  std::vector<std::uint64_t> missing;
+  for (std::uint64_t k = 0; k < kSamples; ++k)
+    if (!file.contents().sample_done(k)) missing.push_back(k);
+  EXPECT_FALSE(missing.empty());
+  BatchOptions o;
+  o.threads = 1;
+  run_batch(
+      missing, fake_sample, [&](std::span<const io::SampleRows> b) { file.write(b); }, o, nullptr);
+  file.finalize(out);
+  const auto resumed = io::read_results(out);
+  EXPECT_TRUE(io::differences(reference, resumed).empty())
+      << ::testing::PrintToString(io::differences(reference, resumed));
+}
+
+TEST(Batch, AnExceptionInASampleStopsTheBatchAndPropagates) {
+  std::vector<std::uint64_t> samples{0, 1, 2, 3};
+  std::size_t flushed = 0;
+  auto fly = [](std::uint64_t k) -> std::optional<io::SampleRows> {
+    if (k == 2) throw std::logic_error("bug in sample 2");
+    return fake_sample(k);
+  };
+  BatchOptions o;
+  o.threads = 2;
+  EXPECT_THROW(run_batch(
+                   samples, fly, [&](std::span<const io::SampleRows> b) { flushed += b.size(); }, o,
+                   nullptr),
+               std::logic_error);
+  EXPECT_LE(flushed, 3u);
+}
+
+TEST(Batch, ProgressLinesEndWithASummary) {
+  std::ostringstream os;
+  Progress p(ProgressMode::lines, 8, os);
+  std::vector<std::uint64_t> samples{0, 1, 2, 3};
+  BatchOptions o;
+  o.threads = 1;
+  run_batch(
+      samples, fake_sample, [](std::span<const io::SampleRows>) {}, o, &p);
+  EXPECT_NE(os.str().find("done: 8 of 8 runs"), std::string::npos) << os.str();
+  EXPECT_NE(os.str().find("1 failed"), std::string::npos) << os.str();
+}
+
+}  // namespace
+}  // namespace quadmc::runner
