@@ -84,6 +84,11 @@ inline constexpr double kHoverEquilibrium = 1e-6;
 inline constexpr double kTrackingRms = 0.08;
 // Hover at 1 m "within 2 cm by t = 5 s" (issue 3's acceptance bound, m); measured < 1e-4.
 inline constexpr double kHoverAltitude = 0.02;
+// Closed loop, RK4 at 1 ms vs DOPRI5 (rel 1e-10) over 7 s: RK4's error fed back through the
+// controller; steps across a voltage-saturation kink are only first-order accurate, which
+// dominates the rotor speeds at take-off. Measured 3.3e-6 m and 3.3e-2 rad/s (0.015 % of w_h).
+inline constexpr double kRk4VsDopri5Position = 1e-5;   // m
+inline constexpr double kRk4VsDopri5RotorSpeed = 0.1;  // rad/s
 
 // --- study (engine/src/study) ---------------------------------------------------------------
 // Normal quantile (AS 241, ~1e-16 relative) against scipy's ndtri (Cephes, also ~1e-16): both

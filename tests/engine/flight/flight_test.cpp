@@ -166,3 +166,31 @@ TEST(Flight, TurbulenceDrawsAreSharedByVariants) {
 
 }  // namespace
 }  // namespace quadmc::flight
+
+namespace quadmc::flight {
+namespace {
+
+// The loop with the reference integrator: RK4 at 1 ms and DOPRI5 at tight tolerance fly the same
+// closed-loop trajectory (the controller samples both at the same instants).
+TEST(Flight, Rk4AgreesWithDopri5InClosedLoop) {
+  FlightConfig cfg;
+  cfg.scenario.duration = 7.0;  // take-off, hover and two seconds of manoeuvre
+  Recorder rk4, dp;
+  ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), rk4).status, Status::ok);
+  cfg.integrator.kind = IntegratorKind::dopri5;
+  ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), dp).status, Status::ok);
+  ASSERT_EQ(rk4.samples.size(), dp.samples.size());
+  double dx = 0.0, dw = 0.0;
+  for (std::size_t n = 0; n < rk4.samples.size(); ++n) {
+    dx = std::max(dx, (rk4.samples[n].position - dp.samples[n].position).norm());
+    for (int k = 0; k < kRotors; ++k) {
+      dw = std::max(dw, std::abs(rk4.samples[n].w[k] - dp.samples[n].w[k]));
+    }
+  }
+  std::printf("[ rk4/dopri5 ] max |dx| = %.3e m, max |dw| = %.3e rad/s\n", dx, dw);
+  EXPECT_LT(dx, tol(tl::kRk4VsDopri5Position));
+  EXPECT_LT(dw, tol(tl::kRk4VsDopri5RotorSpeed));
+}
+
+}  // namespace
+}  // namespace quadmc::flight
