@@ -67,16 +67,22 @@ def percentile_ci(boot: np.ndarray, level: float) -> Tuple[np.ndarray, np.ndarra
     return np.quantile(boot, alpha, axis=0), np.quantile(boot, 1.0 - alpha, axis=0)
 
 
+# Below this many samples a bootstrap interval is not meaningful (with 2 samples it has at
+# most 3 distinct values): no interval and no p-value are given.
+MIN_SAMPLES_FOR_CI = 5
+
+
 def mean_with_ci(values: np.ndarray, n_boot: int = DEFAULT_BOOTSTRAP, seed: int = DEFAULT_SEED,
                  level: float = DEFAULT_LEVEL):
     """Mean over rows of a (samples x terms) array, percentile bootstrap CI over samples, and the
-    two-sided one-sample t-test p-value of mean == 0. With fewer than 2 rows the interval is NaN."""
+    two-sided one-sample t-test p-value of mean == 0. With fewer than MIN_SAMPLES_FOR_CI rows the
+    interval and p-value are NaN."""
     values = np.asarray(values, dtype=float)
     if values.ndim == 1:
         values = values[:, None]
     n = values.shape[0]
     mean = values.mean(axis=0) if n else np.full(values.shape[1], np.nan)
-    if n < 2:
+    if n < MIN_SAMPLES_FOR_CI:
         nan = np.full(values.shape[1], np.nan)
         return mean, nan, nan.copy(), nan.copy()
     idx = bootstrap_indices(n, n_boot, seed)

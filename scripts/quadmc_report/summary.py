@@ -10,6 +10,7 @@ from typing import Dict, List
 import numpy as np
 
 from . import paper
+from . import statistics as st
 from . import tables
 from .tables import fmt
 
@@ -17,7 +18,9 @@ MAX_FAILURES_LISTED = 50
 
 
 def _ci(lo, hi) -> str:
-    return f"[{fmt(lo)}, {fmt(hi)}]" if np.isfinite(lo) and np.isfinite(hi) else "n/a (1 sample)"
+    if np.isfinite(lo) and np.isfinite(hi):
+        return f"[{fmt(lo)}, {fmt(hi)}]"
+    return f"n/a (< {st.MIN_SAMPLES_FOR_CI} samples)"
 
 
 def _header(a) -> list:
@@ -125,7 +128,7 @@ def _table1(a) -> list:
                       "gyro+centripetal (no friction) variant or the full variant, or e_rotor "
                       "metrics.")]
     rows = tables.table1_rows(t)
-    if t.n_samples > 1:
+    if t.n_samples >= st.MIN_SAMPLES_FOR_CI:
         for k, r in enumerate(rows):
             r[1] = f"{fmt(t.e1[k])} {_ci(*t.e1_ci[:, k])}"
             r[3] = f"{fmt(t.e2[k])} {_ci(*t.e2_ci[:, k])}"
