@@ -44,9 +44,9 @@ inline constexpr double kGrowthRate = 0.05;
 // Gyroscopic precession vs its analytic harmonic solution, RK4 dt = 1 ms over one period
 // (|lambda dt| ~ 3e-4): global error ~1e-14 of the amplitude; 1e-9 relative.
 inline constexpr double kPrecession = 1e-9;
-// RK4 order from error ratios at dt = 2, 1, 0.5 ms: the ratio of a 4th-order method tends to 16;
-// next-order terms (|lambda dt| up to 0.8 for the speed loop) move it by up to ~15 %.
-inline constexpr double kOrderRatio = 0.15;
+// RK4 order from error ratios at dt = 1, 0.5, 0.25 ms: a 4th-order method's ratio tends to 16;
+// the stiff speed loop (|lambda dt| = 0.39 at 1 ms) is not yet asymptotic: measured 18.2, 16.9.
+inline constexpr double kOrderRatio = 0.2;
 // Dryden statistics from a seeded series of T / tau >= 5e4 correlation times: the sample variance
 // has relative standard deviation sqrt(2 tau / T) <= 0.6 %, the sample autocorrelation at lag
 // ~tau an absolute one <= 0.5 %; 3 % and 0.025 are 5 sigma.
