@@ -55,8 +55,9 @@ def _sensitivity(res, pairing, level, n_boot, seed, notes):
     layout = st.detect_saltelli(p) if (wants_saltelli and contiguous) else None
     if wants_saltelli and layout is None:
         notes.append("The study asks for the saltelli design but the sampled parameters do not "
-                      "have the documented A, B, AB_i row order (grid parameters, or a missing "
-                      "sample); rank correlations are reported instead of Sobol indices.")
+                      "have a Saltelli structure (A, AB_i, B rows; grid parameters mixed in, or "
+                      "a missing sample); rank correlations are reported instead of Sobol "
+                      "indices.")
     rows = []
     for v, vname in enumerate(res.variant_names):
         for metric in sorted(res.metrics):
@@ -64,13 +65,11 @@ def _sensitivity(res, pairing, level, n_boot, seed, notes):
             y = np.full(samples.size, np.nan)
             y[np.searchsorted(samples, pairing.samples)] = y_kept
             if layout is not None:
-                n, k = layout.n_base, len(names)
-                blocks = y[: (k + 2) * n].reshape(k + 2, n)
-                ok = np.all(np.isfinite(blocks), axis=0)
-                if ok.sum() < 4 or np.var(blocks[:2, ok]) == 0:
+                ya, yb, yab = layout.blocks(y)
+                ok = np.all(np.isfinite(np.vstack([ya, yb, yab])), axis=0)
+                if ok.sum() < 4 or np.var(np.concatenate([ya[ok], yb[ok]])) == 0:
                     continue
-                out = st.sobol_indices(blocks[0, ok], blocks[1, ok], blocks[2:, ok], n_boot,
-                                       seed, level)
+                out = st.sobol_indices(ya[ok], yb[ok], yab[:, ok], n_boot, seed, level)
                 for i, col in enumerate(layout.order):
                     rows.append({"variant": vname, "metric": metric, "parameter": names[col],
                                  "pointer": res.param_pointers.get(names[col], ""),

@@ -261,33 +261,56 @@ def _influence(row: EffectRow) -> float:
 
 @dataclass
 class SaltelliLayout:
+    """Where A, B and AB_i sit among the samples of a saltelli design.
+
+    interleaved (the engine's order, docs/studies.md): for base row i, samples i(k+2) + m are
+    m = 0: A_i, m = 1..k: AB^(m)_i, m = k+1: B_i. blocked: A (N rows), B (N), AB_1 (N), ...
+    """
+
     n_base: int
-    order: List[int]  # order[i] = column (parameter) swapped in block AB_i
+    order: List[int]  # order[i] = column (parameter) taken from B in AB_i
+    interleaved: bool
+
+    def blocks(self, y: np.ndarray):
+        """(yA (N,), yB (N,), yAB (k, N)) from a per-sample array (leading axis = sample)."""
+        n, k = self.n_base, len(self.order)
+        y = np.asarray(y)[: n * (k + 2)]
+        if self.interleaved:
+            m = y.reshape((n, k + 2) + y.shape[1:])
+            return m[:, 0], m[:, k + 1], np.moveaxis(m[:, 1:k + 1], 1, 0)
+        b = y.reshape((k + 2, n) + y.shape[1:])
+        return b[0], b[1], b[2:]
 
 
-def detect_saltelli(p: np.ndarray) -> Optional[SaltelliLayout]:
-    """Check that the per-sample parameter matrix (samples x k) has the documented Saltelli row
-    order A (N), B (N), AB_1..AB_k (N each), AB_i = A with column i from B, and find which column
-    each AB block swaps (so the parameter order in the file does not matter). None if it does not."""
-    n_rows, k = p.shape
-    if k == 0 or n_rows % (k + 2):
-        return None
-    n = n_rows // (k + 2)
-    if n < 2:
-        return None
-    a, b = p[:n], p[n:2 * n]
+def _check_layout(p: np.ndarray, layout: SaltelliLayout) -> Optional[SaltelliLayout]:
+    a, b, ab = layout.blocks(p)
+    k = p.shape[1]
     order = []
     for i in range(k):
-        ab = p[(2 + i) * n:(3 + i) * n]
-        same_a = np.all(ab == a, axis=0)
-        same_b = np.all(ab == b, axis=0)
+        same_a = np.all(ab[i] == a, axis=0)
+        same_b = np.all(ab[i] == b, axis=0)
         swapped = [j for j in range(k) if same_b[j] and not same_a[j]]
         if len(swapped) != 1 or int(np.sum(~same_a)) != 1:
             return None
         order.append(swapped[0])
     if sorted(order) != list(range(k)):
         return None
-    return SaltelliLayout(n, order)
+    return SaltelliLayout(layout.n_base, order, layout.interleaved)
+
+
+def detect_saltelli(p: np.ndarray) -> Optional[SaltelliLayout]:
+    """Check that the per-sample parameter matrix (samples x k) is a Saltelli design, interleaved
+    or blocked, with every AB_i equal to A except one column taken from B; find which column
+    each AB_i swaps (so the order of the parameters in the file does not matter). None if not."""
+    n_rows, k = p.shape
+    if k == 0 or n_rows % (k + 2) or n_rows // (k + 2) < 2:
+        return None
+    n = n_rows // (k + 2)
+    for interleaved in (True, False):
+        found = _check_layout(p, SaltelliLayout(n, list(range(k)), interleaved))
+        if found is not None:
+            return found
+    return None
 
 
 def sobol_from_blocks(ya: np.ndarray, yb: np.ndarray, yab: np.ndarray):

@@ -85,11 +85,12 @@ def test_html_is_self_contained(factorial_report):
 
 
 def test_saltelli_design_gives_sobol_indices(tmp_path):
-    """Metric = Ishigami of three sampled parameters in the documented saltelli row order."""
+    """Metric = Ishigami of three sampled parameters in the engine's saltelli row order."""
     n, k = 256, 3
     rng = np.random.Generator(np.random.PCG64(1))
     a, b = rng.uniform(-np.pi, np.pi, (n, k)), rng.uniform(-np.pi, np.pi, (n, k))
-    p = np.concatenate([a, b] + [np.where(np.arange(k) == i, b, a) for i in range(k)])
+    ab = [np.where(np.arange(k) == i, b, a) for i in range(k)]  # the engine's row order:
+    p = np.stack([a] + ab + [b], axis=1).reshape(n * (k + 2), k)  # A_i, AB^(1..k)_i, B_i
     names = ["x1", "x2", "x3"]
 
     def metrics(sample, factors, params, rng):

@@ -163,10 +163,13 @@ def test_ishigami_analytic_values_are_the_published_ones():
     assert np.allclose(st_, [0.5576, 0.4424, 0.2437], atol=5e-5)
 
 
-def saltelli_matrix(n, k, rng):
+def saltelli_matrix(n, k, rng, interleaved=True):
+    """Interleaved = the engine's order (docs/studies.md): per base row A_i, AB^(1..k)_i, B_i."""
     a = rng.uniform(-np.pi, np.pi, (n, k))
     b = rng.uniform(-np.pi, np.pi, (n, k))
     ab = [np.where(np.arange(k) == i, b, a) for i in range(k)]
+    if interleaved:
+        return np.stack([a] + ab + [b], axis=1).reshape(n * (k + 2), k)
     return np.concatenate([a, b] + ab)
 
 
@@ -175,8 +178,9 @@ def test_sobol_indices_of_ishigami():
     p = saltelli_matrix(SOBOL_N, 3, rng)
     layout = st.detect_saltelli(p)
     assert layout is not None and layout.n_base == SOBOL_N and layout.order == [0, 1, 2]
-    y = ishigami(p).reshape(5, SOBOL_N)
-    out = st.sobol_indices(y[0], y[1], y[2:], n_boot=400, seed=1)
+    assert layout.interleaved
+    ya, yb, yab = layout.blocks(ishigami(p))
+    out = st.sobol_indices(ya, yb, yab, n_boot=400, seed=1)
     s1, st_ = ishigami_analytic()
     assert np.allclose(out["S1"], s1, atol=SOBOL_TOL), out["S1"]
     assert np.allclose(out["ST"], st_, atol=SOBOL_TOL), out["ST"]
@@ -190,6 +194,19 @@ def test_saltelli_layout_detection_finds_swapped_columns_and_rejects_others():
     assert st.detect_saltelli(p[:, [2, 0, 1]]).order == [1, 2, 0]
     assert st.detect_saltelli(rng.uniform(size=(80, 3))) is None
     assert st.detect_saltelli(p[:-1]) is None
+    blocked = st.detect_saltelli(saltelli_matrix(16, 3, rng, interleaved=False))
+    assert blocked is not None and not blocked.interleaved and blocked.order == [0, 1, 2]
+
+
+def test_saltelli_blocks_follow_the_engine_row_order():
+    """Row i(k+2) + m: m = 0 A_i, m = 1..k AB^(m)_i, m = k+1 B_i (engine/.../design.hpp)."""
+    rng = np.random.Generator(np.random.PCG64(8))
+    n, k = 4, 2
+    p = saltelli_matrix(n, k, rng)
+    layout = st.detect_saltelli(p)
+    a, b, ab = layout.blocks(np.arange(n * (k + 2)))
+    assert list(a) == [0, 4, 8, 12] and list(b) == [3, 7, 11, 15]
+    assert [list(r) for r in ab] == [[1, 5, 9, 13], [2, 6, 10, 14]]
 
 
 def test_spearman():
