@@ -143,7 +143,8 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
     sample_spec = wind.wind_spec({"base": res.sample_config(sample)}) \
         if sample is not None else None
     check = _wind_check(res, sample_spec, sample)
+    settings = {"bootstrap": n_boot, "seed": seed, "level": level}
     return Analysis(res, pairing, design, reference, effects, shares, used, method, sens,
-                    paper.table1(res, pairing, n_boot, seed), paper.inertia_comparison(res, pairing),
-                    spec, sample_spec, check, sample, {"bootstrap": n_boot, "seed": seed, "level": level},
-                    notes)
+                    paper.table1(res, pairing, n_boot, seed),
+                    paper.inertia_comparison(res, pairing), spec, sample_spec, check, sample,
+                    settings, notes)

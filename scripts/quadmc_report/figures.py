@@ -119,7 +119,8 @@ def _trajectory_grid(a, outdir, name, title, rows) -> Optional[str]:
                 ax.plot(signals[v]["t"], data[:, j] * scale, lw=1.1, label=v,
                         color=COLORS.get(v))
             ax.set_xlabel("time t [s]")
-            ax.set_ylabel(f"{labels[j]}{_unit(unit or a.res.trajectory_units.get(sig, DEFAULT_UNITS.get(sig, '')))}")
+            units = unit or a.res.trajectory_units.get(sig, DEFAULT_UNITS.get(sig, ""))
+            ax.set_ylabel(f"{labels[j]}{_unit(units)}")
             ax.grid(alpha=0.3)
     axes[0][0].legend(fontsize=8)
     fig.suptitle(f"{title} (sample {sample})")

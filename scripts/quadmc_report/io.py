@@ -139,7 +139,7 @@ class Results:
         return len(self.variant_names)
 
     def variant_factors(self) -> List[Dict[str, int]]:
-        """Factor values of each variant, taken from the per-run /factors rows (the ground truth)."""
+        """Factor values of each variant, from the per-run /factors rows (the ground truth)."""
         out = []
         for v in range(self.n_variants):
             rows = np.flatnonzero(self.variant_id == v)

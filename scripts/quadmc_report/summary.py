@@ -164,19 +164,20 @@ def _effects(a) -> list:
     for e in a.effects:
         by_metric.setdefault(e.metric, []).append(e)
     top = [[m, rows[0].term, rows[0].effect, _ci(rows[0].ci_low, rows[0].ci_high),
-            rows[0].share, rows[0].units] for m, rows in sorted(by_metric.items())]
+            100 * rows[0].share, rows[0].units] for m, rows in sorted(by_metric.items())]
     top.sort(key=lambda r: -np.nan_to_num(r[4]))
     blocks = [("p", "Main effect = mean over samples (and over the other factors' settings) of "
                     "the metric with the factor on minus off; interaction A:B = effect of A with "
                     "B on minus with B off. Sorted by variance share (by |effect| when there is "
                     "no share)."),
               ("p", "Most influential term per metric:"),
-              ("table", ["metric", "term", "effect", "interval", "variance share", "units"], top)]
+              ("table", ["metric", "term", "effect", "interval", "variance share %", "units"],
+               top)]
     for m, rows in sorted(by_metric.items()):
         blocks.append(("h3", f"{m} [{rows[0].units or '-'}], {rows[0].n_samples} samples"))
-        blocks.append(("table", ["term", "kind", "effect", "interval", "p", "share"],
-                       [[e.term, e.kind, e.effect, _ci(e.ci_low, e.ci_high), e.p_value, e.share]
-                        for e in rows]))
+        blocks.append(("table", ["term", "kind", "effect", "interval", "p", "share %"],
+                       [[e.term, e.kind, e.effect, _ci(e.ci_low, e.ci_high), e.p_value,
+                         100 * e.share] for e in rows]))
     return blocks
 
 

@@ -17,7 +17,8 @@ from .io import base_config
 class WindSpec:
     initial_speed: float = paper.FIG4_GUSTS["V_w0_m_s"]
     gusts: List[Tuple[float, float, float]] = field(  # (start s, peak m/s, duration s)
-        default_factory=lambda: [(g["t0_s"], g["Vm_m_s"], g["d_s"]) for g in paper.FIG4_GUSTS["steps"]])
+        default_factory=lambda: [(g["t0_s"], g["Vm_m_s"], g["d_s"])
+                                 for g in paper.FIG4_GUSTS["steps"]])
     max_speed: float = paper.VEHICLE["max_admissible_wind_m_s"]
     direction: float = 0.0
     profile_ref_altitude: float = paper.FIG5_PROFILE["y0_m"]
