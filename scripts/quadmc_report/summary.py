@@ -239,6 +239,18 @@ def _wind(a) -> list:
     return blocks
 
 
+def _means(a) -> list:
+    rows = tables.variant_mean_rows(a)
+    names = a.res.variant_names
+    by_metric: Dict[str, list] = {}
+    for m, units, v, mean, sd, n in rows:
+        by_metric.setdefault(m, [m, units])
+        by_metric[m].append(mean)
+    return [("p", "Mean of each metric per variant over the analysed samples (sd and counts in "
+                  "variant_means.csv):"),
+            ("table", ["metric", "units"] + names, list(by_metric.values()))]
+
+
 def build(a, figures: Dict[str, str]) -> List[tuple]:
     """[(title, blocks)], blocks: ("p", text) | ("h3", text) | ("table", header, rows) |
     ("img", figure key)."""
@@ -255,7 +267,7 @@ def build(a, figures: Dict[str, str]) -> List[tuple]:
                 ("Continuous parameters", _sensitivity(a)),
                 ("Wind model (Figs. 4-5)", _wind(a)),
                 ("Trajectories (Figs. 7-8)", traj),
-                ("Metric distributions", [("img", "distributions")])]
+                ("Metric distributions", _means(a) + [("img", "distributions")])]
     if a.notes:
         sections.append(("Notes", [("p", n) for n in a.notes]))
     return [(title, [b for b in blocks if b[0] != "img" or b[1] in figures])

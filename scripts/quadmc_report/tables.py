@@ -68,6 +68,22 @@ def sensitivity_rows(a) -> List[list]:
     return [[r.get(h, "") for h in header] for r in a.sensitivity]
 
 
+MEANS_HEADER = ["metric", "units", "variant", "mean", "sd", "n_samples"]
+
+
+def variant_mean_rows(a) -> List[list]:
+    """Mean and sd over the paired (kept) samples of each metric in each variant."""
+    rows = []
+    for m in sorted(a.res.metrics):
+        y = a.pairing.table(a.res, a.res.metrics[m])
+        for v, name in enumerate(a.res.variant_names):
+            col = y[:, v][np.isfinite(y[:, v])]
+            sd = float(col.std(ddof=1)) if col.size > 1 else float("nan")
+            mean = float(col.mean()) if col.size else float("nan")
+            rows.append([m, a.res.metric_units.get(m, ""), name, mean, sd, int(col.size)])
+    return rows
+
+
 def failure_rows(a) -> List[list]:
     res = a.res
     return [[int(res.run_id[i]), int(res.sample_id[i]), res.variant_names[res.variant_id[i]],
@@ -99,6 +115,8 @@ def write_all(a, outdir: str) -> List[str]:
                                  sensitivity_header(a.sensitivity_method), sensitivity_rows(a)))
     written.append(write_csv(os.path.join(outdir, "failures.csv"), FAILURE_HEADER,
                              failure_rows(a)))
+    written.append(write_csv(os.path.join(outdir, "variant_means.csv"), MEANS_HEADER,
+                             variant_mean_rows(a)))
     if a.table1 is not None:
         written.append(write_csv(os.path.join(outdir, "table1.csv"), TABLE1_HEADER,
                                  table1_rows(a.table1)))

@@ -46,7 +46,7 @@ def factorial_report(tmp_path_factory):
 def test_every_table_and_figure_exists(factorial_report):
     outdir, out = factorial_report
     for name in ("report.html", "summary.md", "effects.csv", "variance_shares.csv",
-                 "sensitivity.csv", "failures.csv", "table1.csv"):
+                 "sensitivity.csv", "failures.csv", "table1.csv", "variant_means.csv"):
         assert (outdir / name).stat().st_size > 0, name
     for name in ("fig4_gusts", "fig5_profile", "fig7_velocities", "fig8_coordinates",
                  "rotor_speeds", "effects", "variance_shares", "distributions", "sensitivity"):
