@@ -194,3 +194,39 @@ TEST(Flight, Rk4AgreesWithDopri5InClosedLoop) {
 
 }  // namespace
 }  // namespace quadmc::flight
+
+namespace quadmc::flight {
+namespace {
+
+// Channel signs through the real dynamics (A1's derivative), not only MODEL.md's torque formulas:
+// a positive desired velocity along x (z) tilts the vehicle to theta < 0 (gamma > 0) and
+// accelerates it that way; a positive desired yaw turns it to positive psi.
+TEST(Flight, EachChannelMovesTheVehicleTheCommandedWay) {
+  for (int axis : {0, 2, 3}) {
+    FlightConfig cfg;
+    cfg.scenario.duration = 6.0;
+    cfg.scenario.maneuver_start = 5.0;
+    cfg.scenario.velocity = {AxisCommand{}, AxisCommand{}, AxisCommand{}};
+    if (axis < 3) cfg.scenario.velocity[axis].constant = 0.5;
+    Recorder rec;
+    if (axis == 3) {
+      cfg.scenario.desired_yaw = 0.2;
+      cfg.scenario.duration = 2.5;  // the yaw hold acts from the start
+    }
+    ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), rec).status, Status::ok);
+    const auto& end = rec.samples.back();
+    if (axis == 0) {
+      EXPECT_GT(end.velocity_inertial.x(), 0.25);   // half the step after 1 s
+      EXPECT_LT(rec.samples[5100].euler.y(), 0.0);  // pitched nose-down about Z
+    } else if (axis == 2) {
+      EXPECT_GT(end.velocity_inertial.z(), 0.25);
+      EXPECT_GT(rec.samples[5100].euler.x(), 0.0);  // rolled about X
+    } else {
+      EXPECT_GT(end.euler.z(), 0.1);
+      EXPECT_LT(end.euler.z(), 0.3);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace quadmc::flight
