@@ -197,8 +197,11 @@ def effects(a, outdir: str) -> Optional[str]:
         ax.barh(pos, eff, color=colors)
         ok = np.isfinite(lo) & np.isfinite(hi)
         if ok.any():
-            ax.errorbar(eff[ok], pos[ok], xerr=[eff[ok] - lo[ok], hi[ok] - eff[ok]], fmt="none",
-                        ecolor="black", capsize=3, lw=1)
+            # A percentile interval need not contain the mean (skewed or near-constant data):
+            # clip the error bar at the mean rather than fail.
+            xerr = [np.maximum(eff[ok] - lo[ok], 0), np.maximum(hi[ok] - eff[ok], 0)]
+            ax.errorbar(eff[ok], pos[ok], xerr=xerr, fmt="none", ecolor="black", capsize=3,
+                        lw=1)
         ax.set_yticks(pos, [e.term for e in rows], fontsize=7)
         ax.axvline(0, color="black", lw=0.6)
         ax.set_xlabel(f"effect on {m}{_unit(rows[0].units)}", fontsize=8)

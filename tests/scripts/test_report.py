@@ -195,3 +195,17 @@ def test_cli_runs_from_a_directory_with_stdlib_named_files(tmp_path):
                        cwd=os.path.join(ROOT, "scripts", "quadmc_report"))
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "out" / "report.html").exists()
+
+
+def test_report_survives_metrics_identical_across_samples(tmp_path):
+    """Paired differences equal in every sample (a deterministic model without dispersion):
+    the percentile interval collapses onto the mean up to round-off and must still plot."""
+    def metrics(sample, factors, params, rng):
+        out = synthetic.default_metrics(sample, factors, params, np.random.default_rng(0))
+        out["energy_J"] = 0.1 * 3 + 0.7 * factors["gyro"] + 0.1 * 7 * factors["drag"]
+        return out
+
+    path = synthetic.write(tmp_path / "d.h5", n_samples=6, variants=synthetic.PAPER_VARIANTS,
+                           metric_fn=metrics, trajectory_samples=())
+    out = cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
+    assert "effects" in out["figures"]
