@@ -197,15 +197,16 @@ def test_cli_runs_from_a_directory_with_stdlib_named_files(tmp_path):
     assert (tmp_path / "out" / "report.html").exists()
 
 
-def test_report_survives_metrics_identical_across_samples(tmp_path):
-    """Paired differences equal in every sample (a deterministic model without dispersion):
-    the percentile interval collapses onto the mean up to round-off and must still plot."""
-    def metrics(sample, factors, params, rng):
-        out = synthetic.default_metrics(sample, factors, params, np.random.default_rng(0))
-        out["energy_J"] = 0.1 * 3 + 0.7 * factors["gyro"] + 0.1 * 7 * factors["drag"]
-        return out
-
-    path = synthetic.write(tmp_path / "d.h5", n_samples=6, variants=synthetic.PAPER_VARIANTS,
-                           metric_fn=metrics, trajectory_samples=())
-    out = cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
-    assert "effects" in out["figures"]
+def test_effect_bars_plot_an_interval_that_misses_the_mean(tmp_path):
+    """A percentile interval can exclude the mean by round-off when the paired differences are
+    equal in every sample up to the last bits (seen on a real file: deterministic no-wind
+    variants); the bars must still be drawn."""
+    from types import SimpleNamespace
+    from quadmc_report import figures
+    from quadmc_report import statistics as st
+    mean = 14.79
+    row = st.EffectRow("e_rotor1", "no_friction", "variant_vs_reference", mean,
+                       np.nextafter(mean, 20), np.nextafter(np.nextafter(mean, 20), 20), 0.0,
+                       float("nan"), 8, "rad^2/s")
+    a = SimpleNamespace(effects=[row], settings={"level": 0.95})
+    assert_png(figures.effects(a, str(tmp_path)))
