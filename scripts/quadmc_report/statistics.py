@@ -319,7 +319,12 @@ def sobol_from_blocks(ya: np.ndarray, yb: np.ndarray, yab: np.ndarray):
     ya, yb: (N,) outputs on A and B; yab: (k x N) outputs on AB_i. Arrays may carry a leading
     bootstrap axis: (..., N) and (..., k, N).
     """
-    var = np.var(np.concatenate([ya, yb], axis=-1), axis=-1, ddof=1)[..., None]
+    both = np.concatenate([ya, yb], axis=-1)
+    var = np.var(both, axis=-1, ddof=1)[..., None]
+    # Centre on the mean over A and B first: the S1 estimator is shift-invariant in expectation
+    # but its variance grows with mean^2/variance (energies of hundreds of J varying by a few J).
+    centre = np.mean(both, axis=-1, keepdims=True)
+    ya, yb, yab = ya - centre, yb - centre, yab - centre[..., None, :]
     first = np.mean(yb[..., None, :] * (yab - ya[..., None, :]), axis=-1)
     total = 0.5 * np.mean((ya[..., None, :] - yab) ** 2, axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -180,7 +180,9 @@ def test_sobol_indices_of_ishigami():
     assert layout is not None and layout.n_base == SOBOL_N and layout.order == [0, 1, 2]
     assert layout.interleaved
     ya, yb, yab = layout.blocks(ishigami(p))
-    out = st.sobol_indices(ya, yb, yab, n_boot=400, seed=1)
+    # 99 % intervals for the coverage check: six 95 % intervals all covering would happen only
+    # 74 % of the time even for a perfect estimator.
+    out = st.sobol_indices(ya, yb, yab, n_boot=400, seed=1, level=0.99)
     s1, st_ = ishigami_analytic()
     assert np.allclose(out["S1"], s1, atol=SOBOL_TOL), out["S1"]
     assert np.allclose(out["ST"], st_, atol=SOBOL_TOL), out["ST"]
@@ -228,3 +230,16 @@ def test_pairing_excludes_every_sample_with_a_failed_run(tmp_path):
     assert list(pr.excluded) == [2, 4] and list(pr.samples) == [0, 1, 3, 5]
     assert sorted(res.run_id[pr.failed_runs]) == [2 * 16 + 5, 4 * 16]
     assert np.isfinite(pr.table(res, res.metrics["energy_J"])).all()
+
+
+def test_sobol_first_order_is_stable_under_a_large_offset():
+    """Outputs like energy_J sit far from 0 relative to their spread; without centring, the
+    Saltelli S1 estimator's variance grows with mean^2/variance (seen on a real file: S1 = 96)."""
+    rng = np.random.Generator(np.random.PCG64(2026))
+    p = saltelli_matrix(SOBOL_N, 3, rng)
+    layout = st.detect_saltelli(p)
+    ya, yb, yab = layout.blocks(ishigami(p) + 1000.0)
+    out = st.sobol_indices(ya, yb, yab, n_boot=200, seed=1)
+    s1, st_ = ishigami_analytic()
+    assert np.allclose(out["S1"], s1, atol=SOBOL_TOL), out["S1"]
+    assert np.allclose(out["ST"], st_, atol=SOBOL_TOL), out["ST"]
