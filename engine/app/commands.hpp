@@ -10,5 +10,7 @@ inline constexpr int kExitRunFailures = 1;  // the command ran, some flights fai
 inline constexpr int kExitBadInput = 2;     // invalid study, arguments or file
 
 void add_version_command(CLI::App& app);
+void add_validate_command(CLI::App& app);  // cmd_validate.cpp
+void add_plan_command(CLI::App& app);      // cmd_plan.cpp
 
 }  // namespace quadmc::app

@@ -8,6 +8,8 @@ int main(int argc, char** argv) {
   CLI::App app{"quadmc: Monte Carlo batch studies of quadrotor flight dynamics", "quadmc"};
   app.require_subcommand(1);
   quadmc::app::add_version_command(app);
+  quadmc::app::add_validate_command(app);
+  quadmc::app::add_plan_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -28,8 +28,7 @@ bool ParameterSpec::reports_index() const {
   if (kind != ParameterKind::grid && kind != ParameterKind::choice) return false;
   for (const auto& v : values)
     if (!v.is_number()) return true;
-  // Choices are always indices (the weighted draw picks an entry); numeric grids are values.
-  return kind == ParameterKind::choice;
+  return false;
 }
 
 json ParameterSpec::json_value(double v) const {
@@ -63,7 +62,8 @@ std::string ParameterSpec::describe() const {
     case ParameterKind::choice: {
       const auto& c = std::get<random::Choice>(distribution);
       std::vector<json> w(c.weights.begin(), c.weights.end());
-      return d + "choice of " + list(values) + " weights " + list(w) + " (value = index)";
+      return d + "choice of " + list(values) + " weights " + list(w) +
+             (reports_index() ? " (reported as the index)" : "");
     }
     case ParameterKind::integer: {
       const auto& i = std::get<random::IntegerUniform>(distribution);

@@ -71,6 +71,22 @@ bool overlaps(const std::string& a, const std::string& b) {
   return l.compare(0, s.size(), s) == 0 && (l.size() == s.size() || l[s.size()] == '/');
 }
 
+// Pointers of every value in a config document (objects, arrays and leaves).
+void collect_pointers(const json& j, const std::string& ptr, std::vector<std::string>& out) {
+  if (!ptr.empty()) out.push_back(ptr);
+  if (j.is_object())
+    for (const auto& [k, v] : j.items())
+      collect_pointers(v, ptr + "/" + config::escape_pointer_token(k), out);
+  else if (j.is_array())
+    for (std::size_t i = 0; i < j.size(); ++i)
+      collect_pointers(j[i], ptr + "/" + std::to_string(i), out);
+}
+std::vector<std::string> all_pointers(const json& j) {
+  std::vector<std::string> out;
+  collect_pointers(j, "", out);
+  return out;
+}
+
 constexpr const char* kKinds[] = {"grid", "uniform", "normal", "lognormal", "choice", "integer"};
 
 void read_parameter(Ctx& c, const json& j, const std::string& p, const json& base_json,
@@ -95,8 +111,9 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
       const json::json_pointer jp(s.pointer);
       if (!base_json.contains(jp)) {
         c.add(p + "/pointer", "found \"" + s.pointer +
-                                  "\", expected a pointer to an existing config value (see "
-                                  "`quadmc validate` on a study without parameters for the keys)");
+                                  "\", expected a pointer to an existing config value (did you "
+                                  "mean \"" +
+                                  config::closest_key(s.pointer, all_pointers(base_json)) + "\"?)");
         ok = false;
       } else {
         target = &base_json.at(jp);
@@ -634,6 +651,10 @@ json parse_json_text(const std::string& text) {
     }
     std::string what = e.what();
     if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    // nlohmann's own "parse error at line L, column C: " would repeat ours.
+    if (auto pos = what.find(": ");
+        what.rfind("parse error at line", 0) == 0 && pos != std::string::npos)
+      what = what.substr(pos + 2);
     throw ValidationError({{"", "malformed JSON at line " + std::to_string(line) + ", column " +
                                     std::to_string(col) + ": " + what}});
   }
@@ -670,9 +691,14 @@ std::vector<double> sample_values(const Study& s, std::uint64_t sample) {
       s.design->random_point(sample, u);
     else
       s.design->point(r, u);
-    for (std::size_t j = 0; j < k; ++j)
-      out[s.random_parameters[j]] =
-          random::quantile(s.parameters[s.random_parameters[j]].distribution, u[j]);
+    for (std::size_t j = 0; j < k; ++j) {
+      const auto& p = s.parameters[s.random_parameters[j]];
+      const double q = random::quantile(p.distribution, u[j]);
+      // A numeric choice reports the chosen value, any other choice its index.
+      out[s.random_parameters[j]] = p.kind == ParameterKind::choice && !p.reports_index()
+                                        ? p.values[static_cast<std::size_t>(q)].get<double>()
+                                        : q;
+    }
   }
   return out;
 }

@@ -148,6 +148,16 @@ TEST(Study, ChoicesOverStringsAndObjectsReportTheIndex) {
   EXPECT_EQ(c.vehicle.inertia.Izz, 0.081);
   EXPECT_EQ(c.integrator.kind, IntegratorKind::dopri5);  // weight 0 on rk4
   EXPECT_EQ(config_for_sample(s, 0).vehicle.inertia.Izz, 0.142);
+  // A numeric choice reports the chosen value itself.
+  const Study n = parse_study(json::parse(R"({"name": "n", "sampling": {"samples": 20},
+      "parameters": [{"pointer": "/wind/direction", "choice": {"values": [1.5, -0.5]}}]})"));
+  std::set<double> seen;
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    const double v = sample_values(n, k)[0];
+    seen.insert(v);
+    EXPECT_EQ(config_for_sample(n, k).wind.direction, v);
+  }
+  EXPECT_EQ(seen, (std::set<double>{-0.5, 1.5}));
 }
 
 TEST(Study, EveryErrorIsReportedAtOnceWithItsPointer) {
@@ -170,7 +180,7 @@ TEST(Study, EveryErrorIsReportedAtOnceWithItsPointer) {
   EXPECT_TRUE(mentions(issues, "/name", "missing"));
   EXPECT_TRUE(mentions(issues, "/seed", "unsigned"));
   EXPECT_TRUE(mentions(issues, "/base/vehicle/mass", "> 0"));
-  EXPECT_TRUE(mentions(issues, "/parameters/0/pointer", "existing config value"));
+  EXPECT_TRUE(mentions(issues, "/parameters/0/pointer", "did you mean \"/vehicle/inertia/Ixx\""));
   EXPECT_TRUE(mentions(issues, "/parameters/1/uniform/upper", "upper > lower"));
   EXPECT_TRUE(mentions(issues, "/parameters/2/normal/sd", "sd >= 0"));
   EXPECT_TRUE(mentions(issues, "/parameters/3/pointer", "numeric parameter"));

@@ -22,8 +22,8 @@ struct ParameterSpec {
   random::Distribution distribution;   // uniform, normal, lognormal, integer; choice weights
 
   bool is_grid() const noexcept { return kind == ParameterKind::grid; }
-  // Grid and choice values that are all numbers are reported as themselves; otherwise (strings,
-  // booleans, objects) sample_values() reports the 0-based index into `values`.
+  // Grid and choice values that are all numbers are reported by sample_values() as themselves;
+  // otherwise (strings, booleans, objects) as the 0-based index into `values`.
   bool reports_index() const;
   // The JSON written at `pointer` for a value v returned by sample_values().
   nlohmann::json json_value(double v) const;
