@@ -153,11 +153,15 @@ class Results:
         return out
 
     def choices(self, name: str) -> Optional[list]:
-        """The values of a `choice` parameter, from the study as run (None if not a choice)."""
+        """The listed values of a `choice` or `grid` parameter, from the study as run (the
+        canonical study lists a grid's points); None for a distribution."""
         for spec in self.study.get("parameters", []) if isinstance(self.study, dict) else []:
-            if isinstance(spec, dict) and spec.get("name") == name and "choice" in spec:
-                choice = spec["choice"]
-                return list(choice.get("values", [])) if isinstance(choice, dict) else None
+            if not isinstance(spec, dict) or spec.get("name") != name:
+                continue
+            if isinstance(spec.get("choice"), dict):
+                return list(spec["choice"].get("values", []))
+            if isinstance(spec.get("grid"), list):
+                return list(spec["grid"])
         return None
 
     def resolved_param(self, name: str) -> list:

@@ -74,3 +74,17 @@ def test_inertia_comparison_from_a_choice_of_inertia_objects(tmp_path):
     assert res.resolved_param("inertia")[3] == remapped  # run 3 = sample 1
     comp = paper.inertia_comparison(res, st.pair_by_sample(res))
     assert [(c.label, c.n_samples) for c in comp] == [("printed", 1), ("remapped", 2)]
+
+
+def test_inertia_comparison_from_a_grid_of_inertia_objects(tmp_path):
+    printed = {"Ixx": 0.081, "Iyy": 0.081, "Izz": 0.142}
+    remapped = {"Ixx": 0.081, "Iyy": 0.142, "Izz": 0.081}
+    study = {"name": "inertia", "description": "", "seed": 1,
+             "parameters": [{"name": "inertia", "pointer": "/vehicle/inertia",
+                             "grid": [printed, remapped]}],
+             "factors": {"reference": "simplified"}}
+    path = synthetic.write(tmp_path / "g.h5", n_samples=2, variants=synthetic.PAPER_VARIANTS,
+                           params={"inertia": ("/vehicle/inertia", [0, 1])}, study=study)
+    res = rio.load(path)
+    comp = paper.inertia_comparison(res, st.pair_by_sample(res))
+    assert [(c.label, c.n_samples) for c in comp] == [("printed", 1), ("remapped", 1)]
