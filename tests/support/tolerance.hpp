@@ -62,6 +62,39 @@ inline constexpr double kQuasiSteadySettled = 1e-3;
 // residual ~1e-12 relative; 1e-10 relative.
 inline constexpr double kMotorSteadyState = 1e-10;
 
+// Hand-computed reference values quoted to 9 significant digits (the test says how).
+inline constexpr double kHandValue = 1e-8;
+// Euler angles back from a matrix: asin/atan2 amplify round-off by 1/cos(theta) <= ~70 for the
+// |theta| <= 0.99 pi/2 tested.
+inline constexpr double kEulerRoundTrip = 1e-9;
+// Central difference (step 1e-3) of a function quadratic in its argument: truncation is 0, so
+// only round-off eps/step ~ 1e-13 remains.
+inline constexpr double kQuadraticCentralDifference = 1e-10;
+// Central difference with h = 1e-6 of Euler angles of q(t): round-off eps/h ~ 1e-10 amplified by
+// the angle extraction; truncation h^2 ~ 1e-12.
+inline constexpr double kEulerRateDifference = 1e-6;
+// Speed-loop pole from a central difference (h = 1e-3 rad/s) of the motor acceleration, which is
+// quadratic in w: round-off of ~1e5 rad/s^2 terms over 2h, relative to |lambda| ~ 400.
+inline constexpr double kPoleDifference = 1e-9;
+// Motor acceleration at an exact equilibrium: round-off of O(1e5) rad/s^2 terms (k_M i / J_r).
+inline constexpr double kMotorAccelRoundOff = 1e-9;
+// The sub-stepped L di/dt reference at 0.1 us vs 0.2 us: RK4 error (h/tau_e)^4 ~ 1e-10 of the
+// transients; measured 1e-9 rad/s.
+inline constexpr double kSubStepReference = 1e-8;
+// DOPRI5's global error over ~1.6 oscillator periods relative to its local tolerance.
+inline constexpr double kGlobalOverLocalTolerance = 100.0;
+// Renormalising the quaternion after one RK4 step moves it by RK4's |q| drift, O((Omega dt)^5).
+inline constexpr double kRenormalisationShift = 1e-10;
+// One RK4 step vs DOPRI5 with the speed loop excited by 3 rad/s: (|lambda| dt)^5/120 = 7.5e-5 of it
+// (measured 2.5e-4 rad/s) ...
+inline constexpr double kRk4SpeedLoopStepError = 5e-4;
+// ... which reaches the other states only through the rotor-acceleration torque (measured 7e-8).
+inline constexpr double kRk4SlowStateStepError = 1e-6;
+// Dryden variance while altitude (5-105 m) and airspeed (40-80 m/s) change every step: tau_u up
+// to 6.7 s over T = 1e4 s gives a relative standard deviation sqrt(2 tau / T) = 3.7 % (w: 1.8 %);
+// 5 sigma of u. Measured 0.975 (u), 0.971 (w).
+inline constexpr double kDrydenVarianceVarying = 0.18;
+
 // --- control (engine/src/control) -----------------------------------------------------------
 // Pole placement: eigenvalues of a 2x2/3x3 closed-loop matrix with O(10) entries, computed by
 // Eigen's QR iteration; relative accuracy ~1e-13, 1e-9 leaves room for distinct-but-close poles.

@@ -193,6 +193,18 @@ TEST(Dynamics, GyroscopicMomentSignSizeAndPrecession) {
   EXPECT_LT(worst, tol(kPrecession) * Ox);
 }
 
+TEST(Dynamics, AttitudeHasNoGimbalLockThroughNinetyDegreesPitch) {
+  // A constant pitch rate (about body Z, no torques: rotors stopped, C on but Omega x I Omega = 0
+  // for a principal axis) carries theta through +-90 degrees, where Euler-angle kinematics are
+  // singular; the quaternion must give R_z(Oz t) exactly.
+  const FlightConfig c;
+  const Factors f{false, true, false, false, false};
+  const double Oz = 1.0;
+  StateVector x = state_at({0, 100, 0}, {0, 0, 0}, {0, 0, 0}, {0, 0, Oz}, {0, 0, 0, 0});
+  for (int i = 0; i < 3000; ++i) x = step(c, f, i * 1e-3, x, Inputs{}, 1e-3);
+  EXPECT_LT((rotation_of(x) - rot_z(3.0 * Oz)).norm(), tol(kAccumulatedRoundOff));
+}
+
 TEST(Dynamics, TerminalVelocityUnderDrag) {
   FlightConfig c;
   const Factors f{false, false, true, false, false};

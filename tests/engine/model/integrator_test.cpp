@@ -71,7 +71,7 @@ TEST(Integrator, Dopri5MeetsItsToleranceAndTighterIsBetter) {
     const double err = (x - exact).norm();
     // Local error control: the global error over ~1.6 periods stays within a small multiple of
     // the tolerance.
-    EXPECT_LT(err, 100 * rtol) << "rtol " << rtol;
+    EXPECT_LT(err, tol(kGlobalOverLocalTolerance) * rtol) << "rtol " << rtol;
     EXPECT_LT(err, prev);
     EXPECT_GT(st.accepted, prev_steps);
     prev = err;

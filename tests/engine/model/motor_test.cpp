@@ -53,7 +53,7 @@ TEST(Motor, SpeedLoopWithFeedforwardHasNoOffset) {
   const double wh = hover_speed(v);
   EXPECT_NEAR(run_bldc(m, v, 0.0, wh, 0.5, 1e-3), wh, tol(kMotorSteadyState) * wh);
   // At its steady state the hover command is an exact equilibrium.
-  EXPECT_NEAR(bldc(m, v, wh, wh).accel, 0.0, tol(1e-9));
+  EXPECT_NEAR(bldc(m, v, wh, wh).accel, 0.0, tol(kMotorAccelRoundOff));
 }
 
 TEST(Motor, PurePdLeavesTheAnalyticOffset) {
@@ -96,7 +96,8 @@ TEST(Motor, SpeedLoopPoleMatchesTheLinearisation) {
     m.speed_kd = kd;
     const double w = hover_speed(v), h = 1e-3;
     const double num = (bldc(m, v, w + h, w).accel - bldc(m, v, w - h, w).accel) / (2 * h);
-    EXPECT_NEAR(num, speed_loop_pole(m, v, w), 1e-6 * std::abs(num)) << "kd = " << kd;
+    EXPECT_NEAR(num, speed_loop_pole(m, v, w), tol(kPoleDifference) * std::abs(num))
+        << "kd = " << kd;
   }
   // Default gains: fast (|lambda| > 4 / control period) and inside RK4's real-axis stability
   // limit 2.78 with margin at dt = 1 ms.
@@ -156,7 +157,7 @@ TEST(Motor, QuasiSteadyCurrentAgreesWithSubSteppedInductiveModel) {
   const auto ref2 = run_full(m, v, cmds, hold, 2e-7, dt);  // the reference is converged
   double ref_conv = 0.0;
   for (size_t j = 0; j < ref.size(); ++j) ref_conv = std::max(ref_conv, std::abs(ref[j] - ref2[j]));
-  EXPECT_LT(ref_conv, 1e-8);
+  EXPECT_LT(ref_conv, tol(kSubStepReference));
 
   // Engine: quasi-steady current, RK4 at dt = 1 ms.
   using S = Eigen::Matrix<double, 1, 1>;

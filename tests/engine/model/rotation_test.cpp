@@ -14,7 +14,7 @@ namespace quadmc::model {
 namespace {
 
 using test::tol;
-using test::tolerance::kRoundOff;
+using namespace test::tolerance;
 
 Eigen::Vector3d random_euler(random::Stream& rng) {
   const double pi = std::numbers::pi;
@@ -64,8 +64,8 @@ TEST(Rotation, EulerRoundTrip) {
   random::Stream rng(2, 0, random::Purpose::test);
   for (int i = 0; i < 100; ++i) {
     const Eigen::Vector3d e = random_euler(rng);
-    EXPECT_LT((euler_from_rotation(rotation_from_euler(e)) - e).norm(), tol(1e-9));
-    EXPECT_LT((euler_from_quaternion(quaternion_from_euler(e)) - e).norm(), tol(1e-9));
+    EXPECT_LT((euler_from_rotation(rotation_from_euler(e)) - e).norm(), tol(kEulerRoundTrip));
+    EXPECT_LT((euler_from_quaternion(quaternion_from_euler(e)) - e).norm(), tol(kEulerRoundTrip));
   }
 }
 
@@ -98,7 +98,7 @@ TEST(Rotation, QuaternionDerivativeGivesRdotEqualsRTimesOmegaHat) {
     const Eigen::Matrix3d Rdot = (R_at(eps) - R_at(-eps)) / (2 * eps);
     Eigen::Matrix3d W;
     W << 0, -w[2], w[1], w[2], 0, -w[0], -w[1], w[0], 0;
-    EXPECT_LT((Rdot - q.toRotationMatrix() * W).norm(), tol(1e-10));
+    EXPECT_LT((Rdot - q.toRotationMatrix() * W).norm(), tol(kQuadraticCentralDifference));
     // q_dot is tangent to the unit sphere.
     EXPECT_NEAR(qd.dot(Eigen::Vector4d(q.w(), q.x(), q.y(), q.z())), 0.0, tol(kRoundOff));
   }
@@ -120,7 +120,8 @@ TEST(Rotation, EulerRateMapOfModelMdMatchesQuaternionKinematics) {
                                                       q.y() + s * qd[2], q.z() + s * qd[3]));
     };
     const Eigen::Vector3d num = (e_at(h) - e_at(-h)) / (2 * h);
-    EXPECT_LT((num - euler_rates(e, w)).norm(), tol(1e-6)) << "central difference, h = 1e-6";
+    EXPECT_LT((num - euler_rates(e, w)).norm(), tol(kEulerRateDifference))
+        << "central difference, h = 1e-6";
   }
 }
 

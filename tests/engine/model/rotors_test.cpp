@@ -12,7 +12,7 @@ namespace quadmc::model {
 namespace {
 
 using test::tol;
-using test::tolerance::kRoundOff;
+using namespace test::tolerance;
 
 // Torque of all rotors on the body from first principles: sum r_k x (b w_k^2 e_y) plus each
 // rotor's drag torque d w_k^2 opposite to its spin (spin_k e_y).

@@ -37,7 +37,7 @@ TEST(Step, KeepsTheQuaternionUnitAndMatchesPlainRk4) {
   const StateVector stepped = step(c, f, 0.0, x, u, 1e-3);
   EXPECT_NEAR(stepped.segment<4>(idx::attitude).norm(), 1.0, tol(kRoundOff));
   // Renormalisation only moves the quaternion, by RK4's O(dt^5) drift of |q|.
-  EXPECT_LT((stepped - raw).norm(), tol(1e-10));
+  EXPECT_LT((stepped - raw).norm(), tol(kRenormalisationShift));
   EXPECT_EQ(stepped.segment<3>(idx::position), raw.segment<3>(idx::position));
   for (int i = 0; i < 5000; ++i) x = step(c, f, i * 1e-3, x, u, 1e-3);
   EXPECT_NEAR(x.segment<4>(idx::attitude).norm(), 1.0, tol(kRoundOff));
@@ -67,9 +67,9 @@ TEST(Step, Dopri5KindAgreesWithRk4ToItsLocalError) {
   const StateVector b = step(c, f, 2.0, x, u, 1e-3);
   // One RK4 step's error is dominated by the speed loop: (|lambda| dt)^5 / 120 = 7.5e-5 of the
   // 3 rad/s offset (|lambda| dt = 0.39), i.e. ~2e-4 rad/s; the slow states far less.
-  EXPECT_LT((a - b).norm(), tol(5e-4));
+  EXPECT_LT((a - b).norm(), tol(kRk4SpeedLoopStepError));
   // The rest sees it only through the rotor-acceleration torque (measured 7e-8).
-  EXPECT_LT((a - b).head<idx::rotor_speed>().norm(), tol(1e-6));
+  EXPECT_LT((a - b).head<idx::rotor_speed>().norm(), tol(kRk4SlowStateStepError));
   EXPECT_GT((a - b).norm(), 0.0);
 }
 

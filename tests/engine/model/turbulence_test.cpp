@@ -20,18 +20,18 @@ TEST(Turbulence, ScalesAtHandComputedAltitudes) {
   Turbulence p;
   p.w20 = 10.0;
   // h = 100 ft: k = 0.177 + 0.0823 = 0.2593; L_u = 100 / k^1.2 = 505.169 ft = 153.976 m;
-  // sigma_u / sigma_w = 1 / k^0.4 = 1.715849; L_w = 100 ft = 30.48 m.
+  // sigma_u / sigma_w = 1 / k^0.4 = 1.71584871; L_w = 100 ft = 30.48 m (tau at 10 m/s).
   const Scales s = scales(p, 30.48, 10.0);
   EXPECT_NEAR(s.sigma_w, 1.0, tol(kRoundOff));
-  EXPECT_NEAR(s.sigma_u, 1.7158487, tol(1e-6));
+  EXPECT_NEAR(s.sigma_u, 1.71584871, tol(kHandValue));
   EXPECT_EQ(s.sigma_u, s.sigma_v);
-  EXPECT_NEAR(s.tau_u, 15.3976, tol(1e-4));
-  EXPECT_NEAR(s.tau_w, 3.048, tol(1e-9));
+  EXPECT_NEAR(s.tau_u, 15.39756133, tol(kHandValue) * 15.4);
+  EXPECT_NEAR(s.tau_w, 3.048, tol(kRoundOff));
   // Floors: below min_altitude (10 ft) and min_airspeed the scales stop changing.
-  // At 10 ft: L_u = 75.639 ft = 23.0548 m, sigma ratio 1.962978.
+  // At 10 ft: L_u = 75.639110 ft = 23.054801 m, sigma ratio 1.96297817.
   const Scales f = scales(p, 0.0, 0.0);
-  EXPECT_NEAR(f.tau_u, 23.0548 / p.min_airspeed, tol(1e-4));
-  EXPECT_NEAR(f.sigma_u, 1.962978, tol(1e-6));
+  EXPECT_NEAR(f.tau_u, 23.05480061 / p.min_airspeed, tol(kHandValue) * 23.1);
+  EXPECT_NEAR(f.sigma_u, 1.96297817, tol(kHandValue));
   EXPECT_EQ(f.tau_w, scales(p, 1.0, 0.5).tau_w);
 }
 
@@ -55,13 +55,13 @@ TEST(Turbulence, InertialAxesFollowTheMeanWindDirection) {
   s.u = 1.0;
   w.direction = 0.0;
   const Eigen::Vector3d along = inertial(s, w, 30.48, 10.0);
-  EXPECT_NEAR(along[0], 1.7158487, tol(1e-6));
+  EXPECT_NEAR(along[0], 1.71584871, tol(kHandValue));
   EXPECT_EQ(along[1], 0.0);
   EXPECT_NEAR(along[2], 0.0, tol(kRoundOff));
   State lat;
   lat.v = 1.0;
   const Eigen::Vector3d side = inertial(lat, w, 30.48, 10.0);  // e_y x e_x = -e_z
-  EXPECT_NEAR(side[2], -1.7158487, tol(1e-6));
+  EXPECT_NEAR(side[2], -1.71584871, tol(kHandValue));
   State up;
   up.w2 = 1.0 / std::sqrt(3.0);  // output (1 - sqrt3) w1 + sqrt3 w2 = 1
   EXPECT_NEAR(inertial(up, w, 30.48, 10.0)[1], 1.0, tol(kRoundOff));
@@ -130,6 +130,29 @@ void check_series(double dt, long n, std::uint64_t seed) {
   std::cout << "[ dryden dt=" << dt << " ] w var ratio " << st.var / (sc.sigma_w * sc.sigma_w)
             << ", rho(tau) " << st.rho[0] << " vs " << 0.5 * std::exp(-1.0) << ", rho(2 tau) "
             << st.rho[1] << " vs 0\n";
+}
+
+TEST(Turbulence, VarianceFollowsTheLocalScalesWhenConditionsChange) {
+  // Altitude and airspeed change every step (climbing and speeding up): in unit-variance
+  // coordinates the normalised output u / sigma_u(h) keeps unit variance throughout.
+  Turbulence p;
+  random::Stream rng(23, 0, random::Purpose::test);
+  State s = stationary_start(rng);
+  const long n = 1'000'000;
+  const double dt = 0.01;
+  double su = 0.0, sw = 0.0;
+  for (long i = 0; i < n; ++i) {
+    const double h = 5.0 + 100.0 * (0.5 + 0.5 * std::sin(2e-4 * i));
+    const double V = 60.0 + 20.0 * std::cos(3e-4 * i);
+    s = step(s, p, dt, h, V, rng);
+    const Eigen::Vector3d c = components(s, p, h, V);
+    const Scales sc = scales(p, h, V);
+    su += c[0] * c[0] / (sc.sigma_u * sc.sigma_u);
+    sw += c[2] * c[2] / (sc.sigma_w * sc.sigma_w);
+  }
+  std::cout << "[ dryden varying ] normalised variance u " << su / n << ", w " << sw / n << "\n";
+  EXPECT_NEAR(su / n, 1.0, tol(kDrydenVarianceVarying));
+  EXPECT_NEAR(sw / n, 1.0, tol(kDrydenVarianceVarying));
 }
 
 TEST(Turbulence, VarianceAndCorrelationMatchTheDrydenFormulas) {

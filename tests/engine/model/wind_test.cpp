@@ -14,7 +14,7 @@ namespace quadmc::model {
 namespace {
 
 using test::tol;
-using test::tolerance::kRoundOff;
+using namespace test::tolerance;
 constexpr double pi = std::numbers::pi;
 
 TEST(Wind, Fig4GustSpeeds) {
@@ -68,12 +68,12 @@ TEST(Wind, AltitudeProfileAt0_1_10_50m) {
   Wind w;
   w.initial_speed = 3.0;  // Fig. 5: V_0y = 3 m/s
   w.gusts.clear();
-  // 3 (y/1)^0.1: 10^0.1 = 1.2589254, 50^0.1 = 1.4787576.
+  // 3 (y/1)^0.1: 10^0.1 = 1.25892541, 50^0.1 = 1.47875764.
   EXPECT_EQ(mean_wind(w, 0.0, 0.0).norm(), 0.0);
   EXPECT_EQ(mean_wind(w, 0.0, -1.0).norm(), 0.0);
   EXPECT_NEAR(mean_wind(w, 0.0, 1.0).norm(), 3.0, tol(kRoundOff));
-  EXPECT_NEAR(mean_wind(w, 0.0, 10.0).norm(), 3.7767762, tol(1e-7));
-  EXPECT_NEAR(mean_wind(w, 0.0, 50.0).norm(), 4.4362729, tol(1e-7));
+  EXPECT_NEAR(mean_wind(w, 0.0, 10.0).norm(), 3.77677624, tol(kHandValue));
+  EXPECT_NEAR(mean_wind(w, 0.0, 50.0).norm(), 4.43627291, tol(kHandValue));
 }
 
 TEST(Wind, DirectionIsMeasuredLikeYaw) {
