@@ -22,3 +22,10 @@ foreach(dir ${test_dirs})
     QUADMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${module}")
 endforeach()
+
+# The runner's end-to-end tests drive the real `quadmc` executable (kill-and-resume, threads,
+# shards, rerun): build it first and pass its path.
+if(TARGET test_runner)
+  add_dependencies(test_runner quadmc)
+  target_compile_definitions(test_runner PRIVATE QUADMC_CLI="$<TARGET_FILE:quadmc>")
+endif()

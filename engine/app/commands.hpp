@@ -12,5 +12,9 @@ inline constexpr int kExitBadInput = 2;     // invalid study, arguments or file
 void add_version_command(CLI::App& app);
 void add_validate_command(CLI::App& app);  // cmd_validate.cpp
 void add_plan_command(CLI::App& app);      // cmd_plan.cpp
+void add_run_command(CLI::App& app);       // cmd_run.cpp
+void add_rerun_command(CLI::App& app);     // cmd_rerun.cpp
+void add_info_command(CLI::App& app);      // cmd_info.cpp
+void add_merge_command(CLI::App& app);     // cmd_merge.cpp
 
 }  // namespace quadmc::app

@@ -10,8 +10,14 @@ int main(int argc, char** argv) {
   quadmc::app::add_version_command(app);
   quadmc::app::add_validate_command(app);
   quadmc::app::add_plan_command(app);
+  quadmc::app::add_run_command(app);
+  quadmc::app::add_rerun_command(app);
+  quadmc::app::add_info_command(app);
+  quadmc::app::add_merge_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own exit status (it printed why)
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : quadmc::app::kExitBadInput;
   } catch (const std::exception& e) {

@@ -160,7 +160,7 @@ std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sa
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (options.interrupt && options.interrupt->load()) return std::nullopt;
-    if (outcome.status == flight::Status::timeout && outcome.message.empty()) {
+    if (outcome.status == flight::Status::timeout) {  // the runner's limit: say which
       char buf[128];
       std::snprintf(buf, sizeof buf, "wall-time limit of %g s passed at t = %g s",
                     options.run_time_limit_s, outcome.end_time);

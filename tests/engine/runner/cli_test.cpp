@@ -1,0 +1,289 @@
+// End to end through the real `quadmc` executable: thread determinism, SIGKILL at several points
+// then --resume, Ctrl-C, shards + merge, rerun (and its detection of a changed metric), exit codes.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "quadmc/io/h5.hpp"
+#include "quadmc/io/results.hpp"
+
+extern char** environ;
+
+namespace quadmc::runner {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kData = fs::path(QUADMC_SOURCE_DIR) / "tests/engine/runner/data";
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path d = fs::path(QUADMC_BINARY_DIR) / "test-scratch" / "cli" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Starts `quadmc args...` with stdout+stderr to `log`; returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> full{QUADMC_CLI};
+  full.insert(full.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : full) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, QUADMC_CLI, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start " + std::string(QUADMC_CLI));
+  return pid;
+}
+
+// Exit code, or 128 + signal number when killed.
+int wait_for(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log) {
+  return wait_for(spawn(args, log));
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream is(p);
+  std::stringstream ss;
+  ss << is.rdbuf();
+  return ss.str();
+}
+
+std::uint64_t done_samples(const fs::path& partial) {
+  if (!fs::exists(partial)) return 0;
+  const auto r = io::read_results(partial);
+  std::uint64_t n = 0;
+  for (std::uint64_t k = 0; k < r.sample_count; ++k) n += r.sample_done(k);
+  return n;
+}
+
+void expect_same(const fs::path& a, const fs::path& b) {
+  const auto ra = io::read_results(a), rb = io::read_results(b);
+  const auto d = io::differences(ra, rb);
+  EXPECT_TRUE(d.empty()) << a << " vs " << b << ": " << ::testing::PrintToString(d);
+  for (const auto k : ra.trajectory_samples) {
+    const auto ta = io::read_trajectories(a, k), tb = io::read_trajectories(b, k);
+    ASSERT_EQ(ta.size(), tb.size());
+    for (std::size_t v = 0; v < ta.size(); ++v) {
+      ASSERT_EQ(ta[v].signals.size(), tb[v].signals.size());
+      for (std::size_t s = 0; s < ta[v].signals.size(); ++s)
+        EXPECT_EQ(0, std::memcmp(ta[v].signals[s].data.data(), tb[v].signals[s].data.data(),
+                                 ta[v].signals[s].data.size() * sizeof(double)))
+            << "trajectory " << k << "/" << ta[v].variant << "/" << ta[v].signals[s].name;
+    }
+  }
+}
+
+TEST(Cli, OneAndTwoThreadsGiveIdenticalFiles) {
+  const auto d = scratch_dir("threads");
+  const auto study = (kData / "tiny.json").string();
+  ASSERT_EQ(
+      run({"run", study, "-o", (d / "t1.h5").string(), "--threads", "1", "--progress", "none"},
+          d / "log"),
+      0)
+      << slurp(d / "log");
+  ASSERT_EQ(run({"run", study, "-o", (d / "t2.h5").string(), "--threads", "2", "--progress", "none",
+                 "--flush-every", "1"},
+                d / "log"),
+            0);
+  expect_same(d / "t1.h5", d / "t2.h5");
+  const auto r = io::read_results(d / "t1.h5");
+  EXPECT_EQ(r.run_count(), 24u);
+  for (auto s : r.status) EXPECT_EQ(s, 0);
+  // The reference's own difference metrics are exactly zero; the others' are not.
+  const auto e1 = r.metrics[r.metric_index("e_rotor1")];
+  for (std::uint64_t k = 0; k < r.run_count(); ++k) {
+    if (r.variant_id[k] == r.reference_variant) {
+      EXPECT_EQ(e1[k], 0.0);
+    } else if (r.variants[r.variant_id[k]].factors.wind) {
+      EXPECT_GT(e1[k], 0.0);
+    }
+  }
+}
+
+TEST(Cli, ExistingOutputNeedsForceAndPartialNeedsResume) {
+  const auto d = scratch_dir("force");
+  const auto study = (kData / "tiny.json").string();
+  const auto out = (d / "r.h5").string();
+  ASSERT_EQ(run({"run", study, "-o", out, "--progress", "none"}, d / "log"), 0);
+  EXPECT_EQ(run({"run", study, "-o", out, "--progress", "none"}, d / "log"), 2);
+  EXPECT_NE(slurp(d / "log").find("--force"), std::string::npos);
+  EXPECT_EQ(run({"run", study, "-o", out, "--progress", "none", "--force"}, d / "log"), 0);
+}
+
+// SIGKILL a running child at several moments (each resumed run is killed again), then finish
+// with --resume: every dataset equals an uninterrupted run's, bit for bit.
+TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
+  const auto d = scratch_dir("kill");
+  const auto study = (kData / "kill.json").string();
+  ASSERT_EQ(run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log"),
+            0)
+      << slurp(d / "log");
+  const fs::path out = d / "killed.h5";
+  const fs::path partial = out.string() + ".partial";
+  std::vector<std::string> args{"run", study,        "-o",   out.string(),    "--threads",
+                                "1",   "--progress", "none", "--flush-every", "2"};
+  int kills_mid_run = 0;
+  std::uint64_t last_done = 0;
+  for (const int delay_ms : {5, 150, 300, 250, 400}) {
+    auto a = args;
+    if (fs::exists(partial)) a.push_back("--resume");
+    const pid_t pid = spawn(a, d / "log");
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(pid, SIGKILL);
+    const int rc = wait_for(pid);
+    if (rc != 128 + SIGKILL) break;  // it finished before the kill
+    const auto done = done_samples(partial);
+    EXPECT_GE(done, last_done) << "a resumed run lost finished samples";
+    last_done = done;
+    if (done > 0 && done < 60) ++kills_mid_run;
+  }
+  EXPECT_GE(kills_mid_run, 2) << "the kills did not land while batches were being flushed";
+  auto a = args;
+  a.push_back("--resume");
+  ASSERT_EQ(run(a, d / "log"), 0) << slurp(d / "log");
+  EXPECT_FALSE(fs::exists(partial));
+  expect_same(d / "whole.h5", out);
+}
+
+TEST(Cli, CtrlCFlushesAndSaysHowToResume) {
+  const auto d = scratch_dir("sigint");
+  const auto study = (kData / "kill.json").string();
+  const fs::path out = d / "r.h5";
+  const pid_t pid = spawn({"run", study, "-o", out.string(), "--threads", "1", "--progress", "none",
+                           "--flush-every", "1000"},
+                          d / "log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  kill(pid, SIGINT);
+  ASSERT_EQ(wait_for(pid), 130) << slurp(d / "log");
+  const auto log = slurp(d / "log");
+  EXPECT_NE(log.find("--resume"), std::string::npos) << log;
+  // Flushed on the way out even though no batch had filled.
+  EXPECT_GT(done_samples(out.string() + ".partial"), 0u);
+  ASSERT_EQ(run({"run", study, "-o", out.string(), "--resume", "--progress", "none"}, d / "log"),
+            0);
+  ASSERT_EQ(run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log"),
+            0);
+  expect_same(d / "whole.h5", out);
+}
+
+TEST(Cli, ShardsMergeIntoTheSingleMachineFile) {
+  const auto d = scratch_dir("shards");
+  const auto study = (kData / "tiny.json").string();
+  ASSERT_EQ(run({"run", study, "-o", (d / "all.h5").string(), "--progress", "none"}, d / "log"), 0);
+  for (const char* k : {"0", "1", "2"})
+    ASSERT_EQ(run({"run", study, "-o", (d / (std::string("s") + k + ".h5")).string(), "--shard",
+                   std::string(k) + "/3", "--progress", "none"},
+                  d / "log"),
+              0);
+  ASSERT_EQ(run({"merge", (d / "s2.h5").string(), (d / "s0.h5").string(), (d / "s1.h5").string(),
+                 "-o", (d / "merged.h5").string()},
+                d / "log"),
+            0)
+      << slurp(d / "log");
+  expect_same(d / "all.h5", d / "merged.h5");
+  // A gap is refused.
+  EXPECT_EQ(
+      run({"merge", (d / "s0.h5").string(), (d / "s1.h5").string(), "-o", (d / "gap.h5").string()},
+          d / "log"),
+      2);
+}
+
+TEST(Cli, RerunReproducesEveryMetricAndWritesFullTrajectories) {
+  const auto d = scratch_dir("rerun");
+  const auto study = (kData / "tiny.json").string();
+  const fs::path res = d / "r.h5";
+  ASSERT_EQ(run({"run", study, "-o", res.string(), "--progress", "none"}, d / "log"), 0);
+  const fs::path out = d / "s1.h5";
+  ASSERT_EQ(run({"rerun", res.string(), "--sample", "1", "-o", out.string(), "--csv",
+                 (d / "csv").string()},
+                d / "log"),
+            0)
+      << slurp(d / "log");
+  EXPECT_NE(slurp(d / "log").find("identical bit for bit"), std::string::npos);
+  EXPECT_TRUE(fs::exists(d / "csv" / "sample_1_gyro+wind.csv"));
+  // Full trajectories (every step) agree with the stored decimated ones at every 10th step.
+  const auto stored = io::read_trajectories(res, 1);
+  const auto full = io::read_trajectories(out, 1);
+  ASSERT_EQ(stored.size(), 4u);
+  ASSERT_EQ(full.size(), 4u);
+  for (std::size_t v = 0; v < 4; ++v) {
+    const auto* ts = stored[v].find("rotor_speed");
+    const io::Trajectory* match = nullptr;
+    for (const auto& f : full)
+      if (f.variant == stored[v].variant) match = &f;
+    ASSERT_NE(match, nullptr);
+    const auto* tf = match->find("rotor_speed");
+    ASSERT_EQ(tf->rows(), 2001u);  // 2 s at dt = 1 ms, plus t = 0
+    for (std::size_t i = 0; i + 1 < ts->rows(); ++i)
+      for (int c = 0; c < 4; ++c) EXPECT_EQ(ts->data[i * 4 + c], tf->data[i * 10 * 4 + c]);
+    EXPECT_EQ(match->find("position")->width, 3u);
+    EXPECT_EQ(match->factors, stored[v].factors);
+  }
+  // One variant only (its reference is flown too, for the difference metrics).
+  ASSERT_EQ(run({"rerun", res.string(), "--sample", "4", "--variant", "gyro", "-o",
+                 (d / "s4.h5").string()},
+                d / "log"),
+            0);
+  // Change one stored metric by one ulp: the rerun names it and exits 1.
+  {
+    io::h5::Handle f = io::h5::open_file(res, true);
+    io::h5::Handle ds = io::h5::open_dataset(f, "metrics/energy_J");
+    double v = 0;
+    const std::uint64_t row = 1 * 4 + 2;
+    io::h5::read_rows(ds, H5T_NATIVE_DOUBLE, row, 1, 1, &v);
+    v = std::nextafter(v, 1e300);
+    io::h5::write_rows(ds, H5T_NATIVE_DOUBLE, row, 1, 1, &v);
+  }
+  fs::remove(d / "log");
+  EXPECT_EQ(run({"rerun", res.string(), "--sample", "1", "-o", out.string(), "--force"}, d / "log"),
+            1);
+  const auto log = slurp(d / "log");
+  EXPECT_NE(log.find("MISMATCH wind energy_J"), std::string::npos) << log;
+}
+
+TEST(Cli, FailedRunsAreRecordedAndSetTheExitCode) {
+  const auto d = scratch_dir("fail");
+  // A wall-time limit far below a flight's duration: every run stops with status timeout.
+  std::ofstream(d / "study.json") << R"({"name": "timeouts", "seed": 1,
+    "base": {"scenario": {"duration": 3.0, "maneuver_start": 1.0}},
+    "sampling": {"samples": 2}, "factors": {"one_at_a_time": ["drag"]},
+    "outputs": {"run_time_limit_s": 1e-9}})";
+  ASSERT_EQ(
+      run({"run", (d / "study.json").string(), "-o", (d / "r.h5").string(), "--progress", "none"},
+          d / "log"),
+      1)
+      << slurp(d / "log");
+  const auto r = io::read_results(d / "r.h5");
+  for (std::uint64_t k = 0; k < r.run_count(); ++k) {
+    EXPECT_EQ(r.status_names.at(r.status[k]), "timeout");
+    EXPECT_NE(r.message[k].find("wall-time limit"), std::string::npos);
+    EXPECT_TRUE(std::isnan(r.metrics[r.metric_index("e_rotor1")][k]));
+    EXPECT_GT(r.metrics[r.metric_index("failure_time")][k], 0.0);
+  }
+  EXPECT_EQ(run({"info", (d / "r.h5").string()}, d / "info"), 0);
+  EXPECT_NE(slurp(d / "info").find("timeout: 4"), std::string::npos) << slurp(d / "info");
+}
+
+}  // namespace
+}  // namespace quadmc::runner
