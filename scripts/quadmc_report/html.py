@@ -8,14 +8,16 @@ import html as _html
 import re
 from typing import Dict
 
+import numpy as np
+
 from .tables import display
 
 CSS = """
 body { font-family: sans-serif; margin: 2em auto; max-width: 1150px; color: #222; }
 h1 { border-bottom: 2px solid #444; } h2 { border-bottom: 1px solid #aaa; margin-top: 1.6em; }
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.85em; }
-th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: right; }
-th { background: #eee; } td:first-child, th:first-child { text-align: left; }
+th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: left; }
+th { background: #eee; } td.n { text-align: right; font-variant-numeric: tabular-nums; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
 nav a { margin-right: 1em; }
 """
@@ -30,8 +32,12 @@ def _inline(text: str) -> str:
 
 def _table(header, rows) -> str:
     head = "".join(f"<th>{_html.escape(str(h))}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{_html.escape(display(v))}</td>" for v in r) + "</tr>"
-                   for r in rows)
+    def cell(v) -> str:
+        numeric = isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, bool)
+        attr = ' class="n"' if numeric else ""
+        return f"<td{attr}>{_html.escape(display(v))}</td>"
+
+    body = "".join("<tr>" + "".join(cell(v) for v in r) + "</tr>" for r in rows)
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
@@ -44,7 +50,8 @@ def _image(path: str, alt: str) -> str:
 def render(sections, figures: Dict[str, str]) -> str:
     parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
              f"<title>{_html.escape(sections[0][0])}</title><style>{CSS}</style></head><body>"]
-    nav = " ".join(f'<a href="#s{i}">{_html.escape(t)}</a>' for i, (t, _) in enumerate(sections))
+    nav = " ".join(f'<a href="#s{i}">{_html.escape(t)}</a>'
+                   for i, (t, _) in enumerate(sections) if i)
     for i, (title, blocks) in enumerate(sections):
         tag = "h1" if i == 0 else "h2"
         parts.append(f'<{tag} id="s{i}">{_html.escape(title)}</{tag}>')
