@@ -122,6 +122,10 @@ TEST(Rotation, EulerRateMapOfModelMdMatchesQuaternionKinematics) {
     const Eigen::Vector3d num = (e_at(h) - e_at(-h)) / (2 * h);
     EXPECT_LT((num - euler_rates(e, w)).norm(), tol(kEulerRateDifference))
         << "central difference, h = 1e-6";
+    // The paper's (3), with the sign of cos(gamma) tan(theta) flipped, is off by 2 tan(theta) a.
+    const double a = std::cos(e[0]) * w[1] - std::sin(e[0]) * w[2];
+    const double paper_gamma_dot = w[0] + std::tan(e[1]) * a;
+    EXPECT_NEAR(paper_gamma_dot - num[0], 2 * std::tan(e[1]) * a, tol(kEulerRateDifference));
   }
 }
 
