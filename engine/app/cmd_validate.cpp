@@ -86,6 +86,7 @@ void add_validate_command(CLI::App& app) {
     bool allow_large = false;
     std::uint64_t max_runs = study::ParseOptions{}.max_runs;
     bool estimate = true;
+    bool canonical = false;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("study", opt->path, "Study file (JSON)")->required();
@@ -94,6 +95,8 @@ void add_validate_command(CLI::App& app) {
   cmd->add_option("--max-runs", opt->max_runs, "Run count above which --allow-large is needed")
       ->capture_default_str();
   cmd->add_flag("!--no-estimate", opt->estimate, "Do not time a test flight");
+  cmd->add_flag("--canonical", opt->canonical,
+                "Print only the canonical study JSON (every config field, defaults filled)");
   cmd->callback([opt] {
     study::Study s;
     try {
@@ -104,6 +107,10 @@ void add_validate_command(CLI::App& app) {
         std::cerr << "  " << (i.pointer.empty() ? "(file)" : i.pointer) << ": " << i.message
                   << "\n";
       throw CLI::RuntimeError(kExitBadInput);
+    }
+    if (opt->canonical) {
+      std::cout << s.canonical.dump(2) << "\n";
+      return;
     }
     std::cout << opt->path << ": valid\n";
     print_plan(s, std::cout);

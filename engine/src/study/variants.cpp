@@ -112,8 +112,10 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
         continue;
       }
       for (const auto& [name, factors] : value.items()) {
+        const auto before = issues.size();
         Factors f =
             config::read_factors(factors, issues, p + "/" + config::escape_pointer_token(name));
+        if (issues.size() > before) continue;  // unreadable: no duplicate check, no variant
         for (const auto& other : set.variants)
           if (other.factors == f)
             issues.push_back(
