@@ -107,3 +107,21 @@ def test_bad_file_is_rejected_by_the_engine_with_the_expected_pointer(name):
     label = want["pointer"] or "(file)"
     lines = [l.strip() for l in r.stderr.splitlines()]
     assert any(l.startswith(label + ": ") and want["message"] in l for l in lines), r.stderr
+
+
+def test_plan_csv_lists_every_sample_in_index_order():
+    exe = engine()
+    if exe is None:
+        pytest.skip("no quadmc binary (set QUADMC_BIN)")
+    path = os.path.join(ROOT, "studies", "wind-sweep.json")
+    r = subprocess.run([exe, "plan", path, "--csv"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rows = [line.split(",") for line in r.stdout.strip().splitlines()]
+    assert rows[0] == ["sample_id", "gust1_peak", "wind_direction", "profile_exponent"]
+    assert len(rows) == 1 + 4 * 5 * 3
+    # Cartesian product, first listed parameter slowest, last fastest.
+    values = [[float(x) for x in row[1:]] for row in rows[1:]]
+    assert [int(row[0]) for row in rows[1:]] == list(range(60))
+    assert [v[0] for v in values[:15]] == [1.0] * 15 and values[15][0] == 2.5
+    assert [v[2] for v in values[:3]] == [0.1, 0.2, 0.3]
+    assert values[3][1] > values[0][1]
