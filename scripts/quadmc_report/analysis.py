@@ -30,6 +30,7 @@ class Analysis:
     wind_spec: "wind.WindSpec"  # the study's base wind
     sample_wind_spec: Optional["wind.WindSpec"]  # the trajectory sample's (parameters applied)
     wind_check: Optional[dict]
+    e_rotor_check: Optional[dict]
     trajectory_sample: Optional[int]
     settings: dict
     notes: List[str] = field(default_factory=list)
@@ -113,6 +114,36 @@ def _wind_check(res, spec, sample):
     return None
 
 
+def _e_rotor_check(res, sample, reference):
+    """Recompute e_rotor1..4 from the stored (decimated) rotor speeds by the trapezoid rule and
+    compare with the engine's metrics, which use every integrator step: an independent check of
+    the Table I metric. Agreement is to the decimation error (about 1e-3 relative), not bits."""
+    if sample is None or reference is None or not all(m in res.metrics for m in paper.E_METRICS):
+        return None
+    signals = res.trajectories[sample]
+    ref = res.variant_names[reference]
+    if ref not in signals or "rotor_speed" not in signals[ref]:
+        return None
+    t, w_ref = signals[ref]["t"], signals[ref]["rotor_speed"]
+    worst, compared = 0.0, []
+    for v, name in enumerate(res.variant_names):
+        sig = signals.get(name, {})
+        if v == reference or "rotor_speed" not in sig or sig["rotor_speed"].shape != w_ref.shape:
+            continue
+        run = np.flatnonzero((res.sample_id == sample) & (res.variant_id == v))
+        if run.size != 1 or res.status[run[0]] != rio.STATUS_OK:
+            continue
+        recomputed = np.trapz((w_ref - sig["rotor_speed"]) ** 2, t, axis=0)
+        stored = np.array([res.metrics[m][run[0]] for m in paper.E_METRICS])
+        scale = np.maximum(np.abs(stored), 1e-12)
+        worst = max(worst, float(np.max(np.abs(recomputed - stored) / scale)))
+        compared.append(name)
+    if not compared:
+        return None
+    return {"sample": sample, "variants": compared, "max_rel_diff": worst,
+            "points": int(t.size)}
+
+
 def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = st.DEFAULT_SEED,
             level: float = st.DEFAULT_LEVEL) -> Analysis:
     notes: List[str] = []
@@ -146,5 +177,5 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
     settings = {"bootstrap": n_boot, "seed": seed, "level": level}
     return Analysis(res, pairing, design, reference, effects, shares, used, method, sens,
                     paper.table1(res, pairing, n_boot, seed),
-                    paper.inertia_comparison(res, pairing), spec, sample_spec, check, sample,
-                    settings, notes)
+                    paper.inertia_comparison(res, pairing), spec, sample_spec, check,
+                    _e_rotor_check(res, sample, reference), sample, settings, notes)

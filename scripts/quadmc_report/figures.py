@@ -167,6 +167,34 @@ def rotor_speeds(a, outdir: str) -> Optional[str]:
     return _save(fig, outdir, "rotor_speeds.png")
 
 
+def rotor_speed_differences(a, outdir: str) -> Optional[str]:
+    """w_k(reference) - w_k(variant) for the paper's variants: the integrand of Table I."""
+    sample = a.trajectory_sample
+    if sample is None or a.reference is None:
+        return None
+    signals = a.res.trajectories[sample]
+    ref = a.res.variant_names[a.reference]
+    others = [v for v in _paper_variants(a) if v != ref and "rotor_speed" in signals[v]]
+    if ref not in signals or "rotor_speed" not in signals[ref] or not others:
+        return None
+    w_ref = signals[ref]["rotor_speed"]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 6), squeeze=False, layout="constrained")
+    for k in range(4):
+        ax = axes[k // 2][k % 2]
+        for v in others:
+            w = signals[v]["rotor_speed"]
+            if w.shape != w_ref.shape:
+                continue
+            ax.plot(signals[v]["t"], w_ref[:, k] - w[:, k], lw=1.0, label=f"{ref} - {v}",
+                    color=COLORS.get(v))
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(f"w_{k + 1} difference [rad/s]")
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=8)
+    fig.suptitle(f"Rotor-speed differences from {ref}, the integrand of Table I (sample {sample})")
+    return _save(fig, outdir, "rotor_speed_differences.png")
+
+
 def _grid(n: int, ncols: int = 3, h: float = 2.8, w: float = 4.6):
     nrows = max(1, int(np.ceil(n / ncols)))
     fig, axes = plt.subplots(nrows, ncols, figsize=(w * ncols, h * nrows), squeeze=False,
@@ -322,7 +350,8 @@ def make_all(a, outdir: str) -> Dict[str, str]:
     out = {}
     for key, fn in (("fig4_gusts", gusts), ("fig5_profile", profile),
                     ("fig7_velocities", velocities), ("fig8_coordinates", coordinates),
-                    ("rotor_speeds", rotor_speeds), ("effects", effects),
+                    ("rotor_speeds", rotor_speeds),
+                    ("rotor_speed_differences", rotor_speed_differences), ("effects", effects),
                     ("variance_shares", variance_shares), ("distributions", distributions),
                     ("sensitivity", sensitivity)):
         path = fn(a, figdir)

@@ -72,6 +72,9 @@ def _findings(a) -> list:
     if a.wind_check is not None:
         items.append(f"Engine wind vs eq (18)-(19) recomputed in Python: max difference "
                      f"{a.wind_check['max_abs_diff']:.2g} m/s.")
+    if a.e_rotor_check is not None:
+        items.append(f"e_rotor metrics vs recomputed from the stored rotor speeds: max relative "
+                     f"difference {100 * a.e_rotor_check['max_rel_diff']:.2g} %.")
     return [("p", "- " + "\n- ".join(items))]
 
 
@@ -132,6 +135,12 @@ def _table1(a) -> list:
         for k, r in enumerate(rows):
             r[1] = f"{fmt(t.e1[k])} {_ci(*t.e1_ci[:, k])}"
             r[3] = f"{fmt(t.e2[k])} {_ci(*t.e2_ci[:, k])}"
+    c = a.e_rotor_check
+    check = [] if c is None else [(
+        "p", f"Independent check of the metric: e_rotor1..4 recomputed here from the stored "
+             f"rotor speeds of sample {c['sample']} ({c['points']} points, trapezoid rule) "
+             f"differ from the engine's values (every integrator step) by at most "
+             f"{100 * c['max_rel_diff']:.2g} % ({', '.join(c['variants'])}).")]
     blocks = [("p", f"e1 = e_rotor_k of variant **{t.e1_variant}**, e2 = of **{t.e2_variant}**, "
                     f"both against **{t.reference}** (units {t.units or 'as in the file'}; "
                     f"mean over {t.n_samples} sample(s)). The paper's numbers are as printed "
@@ -141,7 +150,7 @@ def _table1(a) -> list:
               ("table", tables.TABLE1_HEADER, rows),
               ("table", ["pattern", "ours", "paper", "check", "verdict"],
                [[c.name, c.ours, c.paper, c.rule, "reproduced" if c.passed else "NOT reproduced"]
-                for c in t.checks])]
+                for c in t.checks])] + check
     if a.inertia:
         rows = [[c.label, ", ".join(f"{k}={v:g}" for k, v in c.inertia.items()), c.n_samples]
                 + list(c.e1) + list(c.e2) + [c.ratio_24_13_e1] for c in a.inertia]
@@ -254,7 +263,8 @@ def _means(a) -> list:
 def build(a, figures: Dict[str, str]) -> List[tuple]:
     """[(title, blocks)], blocks: ("p", text) | ("h3", text) | ("table", header, rows) |
     ("img", figure key)."""
-    traj = [("img", k) for k in ("fig7_velocities", "fig8_coordinates", "rotor_speeds")]
+    traj = [("img", k) for k in ("fig7_velocities", "fig8_coordinates", "rotor_speeds",
+                                  "rotor_speed_differences")]
     if a.trajectory_sample is None:
         traj = [("p", "No stored trajectories (the study keeps none; `quadmc rerun` writes "
                       "them).")]

@@ -88,3 +88,28 @@ def test_inertia_comparison_from_a_grid_of_inertia_objects(tmp_path):
     res = rio.load(path)
     comp = paper.inertia_comparison(res, st.pair_by_sample(res))
     assert [(c.label, c.n_samples) for c in comp] == [("printed", 1), ("remapped", 1)]
+
+
+def test_e_rotor_check_against_stored_rotor_speeds(tmp_path):
+    """The report recomputes e_rotor from the kept trajectories: consistent metrics agree,
+    metrics off by 10 % are flagged."""
+    from quadmc_report import analysis
+
+    def metrics(scale):
+        ref = synthetic.trajectory(synthetic.PAPER_VARIANTS[0][1])
+
+        def fn(sample, factors, params, rng):
+            out = synthetic.default_metrics(sample, factors, params, rng)
+            tr = synthetic.trajectory(factors)
+            e = np.trapz((ref["rotor_speed"] - tr["rotor_speed"]) ** 2, ref["t"], axis=0)
+            out.update({f"e_rotor{k + 1}": scale * e[k] for k in range(4)})
+            return out
+        return fn
+
+    for scale, expected in ((1.0, 0.0), (1.1, 0.1 / 1.1)):
+        path = synthetic.write(tmp_path / f"e{scale}.h5", n_samples=2,
+                               variants=synthetic.PAPER_VARIANTS, metric_fn=metrics(scale))
+        res = rio.load(path)
+        c = analysis._e_rotor_check(res, 0, res.reference_variant())
+        assert c["variants"] == ["no_friction", "full"]
+        assert c["max_rel_diff"] == pytest.approx(expected, abs=1e-9)

@@ -49,7 +49,8 @@ def test_every_table_and_figure_exists(factorial_report):
                  "sensitivity.csv", "failures.csv", "table1.csv", "variant_means.csv"):
         assert (outdir / name).stat().st_size > 0, name
     for name in ("fig4_gusts", "fig5_profile", "fig7_velocities", "fig8_coordinates",
-                 "rotor_speeds", "effects", "variance_shares", "distributions", "sensitivity"):
+                 "rotor_speeds", "rotor_speed_differences", "effects", "variance_shares",
+                 "distributions", "sensitivity"):
         assert name in out["figures"], name
         assert_png(out["figures"][name])
     assert (outdir / "figures" / "spearman.png").exists()
