@@ -45,6 +45,40 @@ def _per_sample_params(res: "rio.Results"):
     return samples, p, names
 
 
+def _grid_names(res, names) -> List[str]:
+    specs = res.study.get("parameters", []) if isinstance(res.study, dict) else []
+    grid = {sp.get("name") for sp in specs if isinstance(sp, dict) and "grid" in sp}
+    return [n for n in names if n in grid]
+
+
+def _saltelli_blocks(res, samples, p, names):
+    """For a saltelli study: (layout over the random columns, [(label, first sample, rows)] per
+    grid point) -- docs/studies.md: sample = grid_index * rows + row and every grid point sees
+    the same design rows. None when the file does not have that structure."""
+    if not samples.size or not np.array_equal(samples, np.arange(samples.size)):
+        return None
+    grid = _grid_names(res, names)
+    rand = [i for i, n in enumerate(names) if n not in grid]
+    gcols = [names.index(n) for n in grid]
+    n_grid = len({tuple(r) for r in p[:, gcols]}) if gcols else 1
+    if not rand or samples.size % n_grid:
+        return None
+    rows = samples.size // n_grid
+    layout = st.detect_saltelli(p[:rows][:, rand])
+    if layout is None or layout.n_base * (len(rand) + 2) != rows:
+        return None
+    blocks = []
+    for g in range(n_grid):
+        block = p[g * rows:(g + 1) * rows]
+        if not np.array_equal(block[:, rand], p[:rows][:, rand]) or (
+                gcols and np.ptp(block[:, gcols], axis=0).max() > 0):
+            return None
+        label = ", ".join(f"{names[c]}={block[0, c]:g}" for c in gcols)
+        blocks.append((label, g * rows, rows))
+    order = [rand[i] for i in layout.order]  # AB_i swaps this column of the full matrix
+    return st.SaltelliLayout(layout.n_base, order, layout.interleaved), blocks
+
+
 def _sensitivity(res, pairing, level, n_boot, seed, notes):
     if not res.params:
         return None, []
@@ -52,42 +86,45 @@ def _sensitivity(res, pairing, level, n_boot, seed, notes):
     sampling = res.study.get("sampling", {}) if isinstance(res.study, dict) else {}
     wants_saltelli = isinstance(sampling, dict) and "saltelli" in {
         str(v) for v in sampling.values() if isinstance(v, str)}
-    contiguous = samples.size and np.array_equal(samples, np.arange(samples.size))
-    layout = st.detect_saltelli(p) if (wants_saltelli and contiguous) else None
-    if wants_saltelli and layout is None:
+    found = _saltelli_blocks(res, samples, p, names) if wants_saltelli else None
+    if wants_saltelli and found is None:
         notes.append("The study asks for the saltelli design but the sampled parameters do not "
-                      "have a Saltelli structure (A, AB_i, B rows; grid parameters mixed in, or "
-                      "a missing sample); rank correlations are reported instead of Sobol "
-                      "indices.")
+                      "have its structure (A, AB_i, B rows per base sample, repeated per grid "
+                      "point; a sample may be missing); rank correlations are reported "
+                      "instead of Sobol indices.")
     rows = []
     for v, vname in enumerate(res.variant_names):
         for metric in sorted(res.metrics):
             y_kept = pairing.table(res, res.metrics[metric])[:, v]
             y = np.full(samples.size, np.nan)
             y[np.searchsorted(samples, pairing.samples)] = y_kept
-            if layout is not None:
-                ya, yb, yab = layout.blocks(y)
-                ok = np.all(np.isfinite(np.vstack([ya, yb, yab])), axis=0)
-                if ok.sum() < 4 or np.var(np.concatenate([ya[ok], yb[ok]])) == 0:
-                    continue
-                out = st.sobol_indices(ya[ok], yb[ok], yab[:, ok], n_boot, seed, level)
-                for i, col in enumerate(layout.order):
-                    rows.append({"variant": vname, "metric": metric, "parameter": names[col],
-                                 "pointer": res.param_pointers.get(names[col], ""),
-                                 "method": "sobol", "n_base": int(ok.sum()),
-                                 **{key: float(val[i]) for key, val in out.items()}})
+            if found is not None:
+                layout, blocks = found
+                for label, first, count in blocks:
+                    ya, yb, yab = layout.blocks(y[first:first + count])
+                    ok = np.all(np.isfinite(np.vstack([ya, yb, yab])), axis=0)
+                    if ok.sum() < 4 or np.var(np.concatenate([ya[ok], yb[ok]])) == 0:
+                        continue
+                    out = st.sobol_indices(ya[ok], yb[ok], yab[:, ok], n_boot, seed, level)
+                    for i, col in enumerate(layout.order):
+                        rows.append({"variant": vname, "grid": label, "metric": metric,
+                                     "parameter": names[col],
+                                     "pointer": res.param_pointers.get(names[col], ""),
+                                     "method": "sobol", "n_base": int(ok.sum()),
+                                     **{key: float(val[i]) for key, val in out.items()}})
             else:
                 for col, pname in enumerate(names):
                     rho, pv, lo, hi, n = st.spearman_with_ci(p[:, col], y, level)
                     if not np.isfinite(rho):
                         continue
-                    rows.append({"variant": vname, "metric": metric, "parameter": pname,
+                    rows.append({"variant": vname, "grid": "", "metric": metric,
+                                 "parameter": pname,
                                  "pointer": res.param_pointers.get(pname, ""),
                                  "method": "spearman", "rho": rho, "rho_low": lo,
                                  "rho_high": hi, "p_value": pv, "n": n})
-    method = "sobol" if layout is not None else "spearman"
+    method = "sobol" if found is not None else "spearman"
     key = "ST" if method == "sobol" else "rho"
-    rows.sort(key=lambda r: (r["variant"], r["metric"], -abs(r[key])))
+    rows.sort(key=lambda r: (r["variant"], r["grid"], r["metric"], -abs(r[key])))
     return method, rows
 
 

@@ -308,7 +308,8 @@ def sensitivity(a, outdir: str) -> Optional[str]:
     variant = _sensitivity_variant(a)
     if variant is None:
         return None
-    rows = [r for r in a.sensitivity if r["variant"] == variant]
+    grid = a.sensitivity[0]["grid"] if a.sensitivity else ""
+    rows = [r for r in a.sensitivity if r["variant"] == variant and r["grid"] == grid]
     params = sorted({r["parameter"] for r in rows})
     metrics = sorted({r["metric"] for r in rows})
     if a.sensitivity_method == "sobol":
@@ -328,7 +329,9 @@ def sensitivity(a, outdir: str) -> Optional[str]:
             ax.set_ylabel(f"Sobol index of {m} [-]", fontsize=8)
             ax.axhline(0, color="black", lw=0.5)
         axes[0].legend(fontsize=7)
-        fig.suptitle(f"Sobol indices, variant {variant} (bootstrap intervals)", fontsize=10)
+        where = f", grid point {grid}" if grid else ""
+        fig.suptitle(f"Sobol indices, variant {variant}{where} (bootstrap intervals)",
+                     fontsize=10)
         return _save(fig, outdir, "sobol.png")
     grid = np.full((len(metrics), len(params)), np.nan)
     for r in rows:

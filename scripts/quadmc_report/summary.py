@@ -64,7 +64,9 @@ def _findings(a) -> list:
         from .figures import _sensitivity_variant
         v = _sensitivity_variant(a)
         for m in [m for m in HEADLINE_METRICS if any(r["metric"] == m for r in a.sensitivity)]:
-            best = max((r for r in a.sensitivity if r["metric"] == m and r["variant"] == v),
+            g = a.sensitivity[0]["grid"]
+            best = max((r for r in a.sensitivity
+                        if r["metric"] == m and r["variant"] == v and r["grid"] == g),
                        key=lambda r: r["ST"], default=None)
             if best is not None:
                 items.append(f"{m} ({v}): most sensitive to {best['parameter']} "
@@ -209,7 +211,8 @@ def _sensitivity(a) -> list:
         return [("p", "No parameter/metric pair with variation to analyse.")]
     from .figures import _sensitivity_variant
     variant = _sensitivity_variant(a)
-    rows = [r for r in a.sensitivity if r["variant"] == variant]
+    grid = a.sensitivity[0]["grid"]
+    rows = [r for r in a.sensitivity if r["variant"] == variant and r["grid"] == grid]
     if a.sensitivity_method == "sobol":
         text = ("Sobol indices from the saltelli design: first order S1 (Saltelli 2010) = share "
                 "of variance due to the parameter alone; total ST (Jansen 1999) = share including "
@@ -224,7 +227,9 @@ def _sensitivity(a) -> list:
         body = [[r["metric"], r["parameter"], r["rho"], _ci(r["rho_low"], r["rho_high"]),
                  r["p_value"], r["n"]] for r in rows]
         header = ["metric", "parameter", "rho", "interval", "p", "n"]
-    return [("p", text + f" Shown for variant **{variant}**; all variants in sensitivity.csv."),
+    where = f" at grid point {grid}" if grid else ""
+    return [("p", text + f" Shown for variant **{variant}**{where}; all variants (and grid "
+                         "points) in sensitivity.csv."),
             ("table", header, body), ("img", "sensitivity")]
 
 

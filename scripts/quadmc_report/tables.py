@@ -57,7 +57,7 @@ def share_rows(a) -> List[list]:
 
 
 def sensitivity_header(method: str) -> List[str]:
-    base = ["variant", "metric", "parameter", "pointer", "method"]
+    base = ["variant", "grid", "metric", "parameter", "pointer", "method"]
     if method == "sobol":
         return base + ["S1", "S1_low", "S1_high", "ST", "ST_low", "ST_high", "n_base"]
     return base + ["rho", "rho_low", "rho_high", "p_value", "n"]

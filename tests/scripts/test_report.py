@@ -213,3 +213,43 @@ def test_effect_bars_plot_an_interval_that_misses_the_mean(tmp_path):
                        float("nan"), 8, "rad^2/s")
     a = SimpleNamespace(effects=[row], settings={"level": 0.95})
     assert_png(figures.effects(a, str(tmp_path)))
+
+
+def test_saltelli_design_repeated_over_grid_points(tmp_path):
+    """docs/studies.md: sample = grid_index * rows + row, the same design rows at every grid
+    point; Sobol indices are computed per grid point (here the output's x2 weight is the grid
+    parameter: 7 at the first point, 0 at the second, so x2's index drops to 0)."""
+    n, k = 128, 3
+    rng = np.random.Generator(np.random.PCG64(3))
+    a, b = rng.uniform(-np.pi, np.pi, (n, k)), rng.uniform(-np.pi, np.pi, (n, k))
+    ab = [np.where(np.arange(k) == i, b, a) for i in range(k)]
+    design = np.stack([a] + ab + [b], axis=1).reshape(n * (k + 2), k)
+    p = np.concatenate([design, design])
+    weight = np.repeat([7.0, 0.0], design.shape[0])
+    names = ["x1", "x2", "x3"]
+
+    def metrics(sample, factors, params, rng):
+        out = synthetic.default_metrics(sample, factors, params, rng)
+        x = [params[nm] for nm in names]
+        out["energy_J"] = np.sin(x[0]) + params["w"] * np.sin(x[1]) ** 2 + \
+            0.1 * x[2] ** 4 * np.sin(x[0])
+        return out
+
+    study = {"name": "salt-grid", "description": "", "seed": 1,
+             "parameters": [{"name": "w", "pointer": "/x/w", "grid": [7.0, 0.0]}] +
+                           [{"name": nm, "pointer": f"/x/{nm}", "uniform": {"lower": -3.2,
+                                                                             "upper": 3.2}}
+                            for nm in names],
+             "sampling": {"design": "saltelli", "samples": n}, "factors": {}}
+    params = {nm: (f"/x/{nm}", p[:, i]) for i, nm in enumerate(names)}
+    params["w"] = ("/x/w", weight)
+    path = synthetic.write(tmp_path / "sg.h5", n_samples=p.shape[0],
+                           variants=synthetic.PAPER_VARIANTS[:1], metric_fn=metrics,
+                           params=params, study=study, trajectory_samples=())
+    cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
+    rows = [r for r in read_csv(tmp_path / "rep" / "sensitivity.csv")
+            if r["metric"] == "energy_J"]
+    assert {r["method"] for r in rows} == {"sobol"}
+    st2 = {r["grid"]: float(r["ST"]) for r in rows if r["parameter"] == "x2"}
+    assert set(st2) == {"w=7", "w=0"}
+    assert st2["w=7"] == pytest.approx(0.4424, abs=0.15) and abs(st2["w=0"]) < 1e-9
