@@ -12,7 +12,8 @@ import h5py
 import numpy as np
 
 TOGGLES = ("gyro", "centripetal", "drag", "wind", "rotor_inertia")
-STATUS_NAMES = ["ok", "diverged", "exception", "timeout"]
+# Status codes of schemas/results.md (index = code).
+STATUS_NAMES = ["ok", "diverged", "tilt_exceeded", "crashed", "timeout", "error"]
 METRICS = ["e_rotor1", "e_rotor2", "e_rotor3", "e_rotor4", "int_sq_position_dev",
            "int_sq_velocity_dev", "int_sq_roll_dev", "int_sq_pitch_dev", "int_sq_yaw_dev",
            "rms_velocity_error", "rms_altitude_error_hover", "final_position_error",

@@ -38,7 +38,7 @@ def factorial_report(tmp_path_factory):
                                                  np.linspace(3, 5, 12)),
                                    "direction": ("/wind/direction", np.linspace(0, 1, 12)[::-1])},
                            failures={(4, 3): (1, "diverged at t = 12.3 s"),
-                                     (7, 0): (3, "wall-time limit 60 s")})
+                                     (7, 0): (4, "wall-time limit 60 s")})
     out = cli.run(path, str(d / "report"), n_boot=N_BOOT)
     return d / "report", out
 

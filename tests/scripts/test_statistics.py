@@ -224,7 +224,7 @@ def test_pairing_excludes_every_sample_with_a_failed_run(tmp_path):
     import synthetic
     from quadmc_report import io as rio
     path = synthetic.write(tmp_path / "f.h5", n_samples=6,
-                           failures={(2, 5): (1, "diverged"), (4, 0): (3, "timeout")})
+                           failures={(2, 5): (1, "diverged"), (4, 0): (4, "timeout")})
     res = rio.load(path)
     pr = st.pair_by_sample(res)
     assert list(pr.excluded) == [2, 4] and list(pr.samples) == [0, 1, 3, 5]
