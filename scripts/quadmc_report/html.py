@@ -19,6 +19,7 @@ table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.85em; }
 th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: left; }
 th { background: #eee; } td.n { text-align: right; font-variant-numeric: tabular-nums; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
+figure { margin: 1em 0; } figcaption { font-size: 0.85em; color: #555; }
 nav a { margin-right: 1em; }
 """
 
@@ -41,10 +42,27 @@ def _table(header, rows) -> str:
     return f"<table><tr>{head}</tr>{body}</table>"
 
 
-def _image(path: str, alt: str) -> str:
+CAPTIONS = {
+    "fig4_gusts": "Gust speed of eq (18) recomputed in Python; dashed: the engine's stored wind.",
+    "fig5_profile": "Altitude profile of the wind, eq (19).",
+    "fig7_velocities": "Body linear and angular velocities of the paper's three models.",
+    "fig8_coordinates": "Inertial coordinates and Euler angles of the paper's three models.",
+    "rotor_speeds": "Rotor speeds of the paper's three models.",
+    "rotor_speed_differences": "Rotor-speed differences from the reference: Table I integrates "
+                               "their squares.",
+    "effects": "Effects with their bootstrap intervals; red where the interval excludes 0.",
+    "variance_shares": "Share of each metric's variance explained by each term.",
+    "distributions": "Distribution of each metric per variant (successful runs).",
+    "sensitivity": "Sensitivity of the metrics to the sampled parameters.",
+}
+
+
+def _image(path: str, key: str) -> str:
     with open(path, "rb") as f:
         data = base64.b64encode(f.read()).decode("ascii")
-    return f'<img alt="{_html.escape(alt)}" src="data:image/png;base64,{data}">'
+    caption = _html.escape(CAPTIONS.get(key, key))
+    return (f'<figure><img alt="{_html.escape(key)}" src="data:image/png;base64,{data}">'
+            f"<figcaption>{caption}</figcaption></figure>")
 
 
 def render(sections, figures: Dict[str, str]) -> str:
