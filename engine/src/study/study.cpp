@@ -603,6 +603,9 @@ Study parse_study(const json& j, const ParseOptions& options) {
                 " samples x " + std::to_string(s.variants.size()) +
                 " variants), expected at most " + std::to_string(options.max_runs) +
                 "; set /sampling/allow_large to true or pass --allow-large");
+    // Accepted above the default limit (by flag or a raised limit): the canonical form records
+    // that, so a rerun from it is accepted with default options.
+    if (runs > ParseOptions{}.max_runs) s.sampling.allow_large = true;
   }
 
   if (!issues.empty()) throw ValidationError(std::move(issues));

@@ -2,8 +2,10 @@
 // engine's validator; tests/scripts/test_schema.py checks the same files against the schema.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "quadmc/study/study.hpp"
 

@@ -236,6 +236,10 @@ TEST(Study, LargeStudiesNeedAnExplicitFlag) {
   allowed["sampling"]["allow_large"] = true;
   EXPECT_EQ(parse_study(allowed).run_count(), 120000u);
   EXPECT_EQ(parse_study(j, {200000, false}).run_count(), 120000u);
+  // Accepted by a flag: the canonical form says so, and rebuilds with default options.
+  const Study flagged = parse_study(j, {100000, true});
+  EXPECT_EQ(flagged.canonical["sampling"]["allow_large"], true);
+  EXPECT_EQ(parse_study(flagged.canonical).run_count(), 120000u);
 }
 
 TEST(Study, OutputsAreValidatedAgainstTheSampleCount) {
