@@ -131,6 +131,10 @@ inline constexpr double kQuantileRelative = 1e-14;
 inline constexpr double kQuantileInverse = 1e-13;
 
 // --- runner and io (engine/src/runner, engine/src/io) ---------------------------------------
+// Golden paper-study metrics (results/paper-table1): bit-exact run to run on one toolchain
+// (-ffp-contract=off, no -march=native), but another libm may round sin/cos/pow by an ulp; the
+// stable closed loop keeps that near round-off over 25000 steps, so 1e-9 relative.
+inline constexpr double kGoldenRelative = 1e-9;
 
 }  // namespace tolerance
 }  // namespace quadmc::test

@@ -173,7 +173,7 @@ void MetricsAccumulator::on_start(const flight::StepSample& s) {
   vd_prev_ = s.desired_velocity;
   last_position_ = s.position;
   last_yaw_ = s.euler.z();
-  max_tilt_ = std::acos(std::clamp(std::cos(s.euler.x()) * std::cos(s.euler.y()), -1.0, 1.0));
+  min_cos_tilt_ = std::cos(s.euler.x()) * std::cos(s.euler.y());
 }
 
 void MetricsAccumulator::on_step(const flight::StepSample& s) {
@@ -189,8 +189,8 @@ void MetricsAccumulator::on_step(const flight::StepSample& s) {
   (prev_maneuvering_ ? maneuver_time_ : hover_time_) += h;
   total_time_ += h;
   if (prev_maneuvering_) desired_position_ += 0.5 * (vd_prev_ + s.desired_velocity) * h;
-  max_tilt_ = std::max(
-      max_tilt_, std::acos(std::clamp(std::cos(s.euler.x()) * std::cos(s.euler.y()), -1.0, 1.0)));
+  // acos is decreasing: the largest tilt has the smallest cosine (one acos at the end).
+  min_cos_tilt_ = std::min(min_cos_tilt_, std::cos(s.euler.x()) * std::cos(s.euler.y()));
   f_prev_ = f;
   t_prev_ = s.t;
   prev_maneuvering_ = s.maneuvering;
@@ -211,7 +211,7 @@ MetricValues MetricsAccumulator::finish(const flight::Outcome& own,
   m[rms_velocity_error] = std::sqrt(sum_[s_velocity_error] / maneuver_time_);
   m[rms_altitude_error_hover] = std::sqrt(sum_[s_altitude_error] / hover_time_);
   m[final_position_error] = (last_position_ - desired_position_).norm();
-  m[max_tilt_deg] = max_tilt_ * kDeg;
+  m[max_tilt_deg] = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0)) * kDeg;
   m[yaw_drift_deg] = wrap_angle(last_yaw_ - cfg_.scenario.desired_yaw) * kDeg;
   m[int_rotor_speed_sq] = sum_[s_rotor_speed_sq];
   m[energy_J] = sum_[s_power];

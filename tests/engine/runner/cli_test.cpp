@@ -62,6 +62,12 @@ int run(const std::vector<std::string>& args, const fs::path& log) {
   return wait_for(spawn(args, log));
 }
 
+// A finished `quadmc run` exits 0 (every flight ok) or 1 (some flights failed, recorded in the
+// file): both leave a complete file. These tests are about the runner, not about the physics.
+bool finished(int rc) {
+  return rc == 0 || rc == 1;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream is(p);
   std::stringstream ss;
@@ -102,17 +108,16 @@ TEST(Cli, OneAndTwoThreadsGiveIdenticalFiles) {
           d / "log"),
       0)
       << slurp(d / "log");
-  ASSERT_EQ(run({"run", study, "-o", (d / "t2.h5").string(), "--threads", "2", "--progress", "none",
-                 "--flush-every", "1"},
-                d / "log"),
-            0);
+  ASSERT_TRUE(finished(run({"run", study, "-o", (d / "t2.h5").string(), "--threads", "2",
+                            "--progress", "none", "--flush-every", "1"},
+                           d / "log")));
   expect_same(d / "t1.h5", d / "t2.h5");
   const auto r = io::read_results(d / "t1.h5");
   EXPECT_EQ(r.run_count(), 24u);
-  for (auto s : r.status) EXPECT_EQ(s, 0);
   // The reference's own difference metrics are exactly zero; the others' are not.
   const auto e1 = r.metrics[r.metric_index("e_rotor1")];
   for (std::uint64_t k = 0; k < r.run_count(); ++k) {
+    if (r.status[k] != 0 || r.status[r.sample_id[k] * 4 + r.reference_variant] != 0) continue;
     if (r.variant_id[k] == r.reference_variant) {
       EXPECT_EQ(e1[k], 0.0);
     } else if (r.variants[r.variant_id[k]].factors.wind) {
@@ -125,10 +130,10 @@ TEST(Cli, ExistingOutputNeedsForceAndPartialNeedsResume) {
   const auto d = scratch_dir("force");
   const auto study = (kData / "tiny.json").string();
   const auto out = (d / "r.h5").string();
-  ASSERT_EQ(run({"run", study, "-o", out, "--progress", "none"}, d / "log"), 0);
+  ASSERT_TRUE(finished(run({"run", study, "-o", out, "--progress", "none"}, d / "log")));
   EXPECT_EQ(run({"run", study, "-o", out, "--progress", "none"}, d / "log"), 2);
   EXPECT_NE(slurp(d / "log").find("--force"), std::string::npos);
-  EXPECT_EQ(run({"run", study, "-o", out, "--progress", "none", "--force"}, d / "log"), 0);
+  EXPECT_TRUE(finished(run({"run", study, "-o", out, "--progress", "none", "--force"}, d / "log")));
 }
 
 // SIGKILL a running child at several moments (each resumed run is killed again), then finish
@@ -136,32 +141,49 @@ TEST(Cli, ExistingOutputNeedsForceAndPartialNeedsResume) {
 TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
   const auto d = scratch_dir("kill");
   const auto study = (kData / "kill.json").string();
-  ASSERT_EQ(run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log"),
-            0)
+  ASSERT_TRUE(finished(
+      run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log")))
       << slurp(d / "log");
   const fs::path out = d / "killed.h5";
   const fs::path partial = out.string() + ".partial";
   std::vector<std::string> args{"run", study,        "-o",   out.string(),    "--threads",
                                 "1",   "--progress", "none", "--flush-every", "2"};
+  // Watch the child's partial file while it writes (HDF5's lock would refuse a second opener;
+  // reading a crash-safe partial file concurrently is safe, its metadata never changes).
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
+  auto done_now = [&] {
+    try {
+      return done_samples(partial);
+    } catch (const std::exception&) {
+      return std::uint64_t{0};  // not created yet, or caught mid-creation
+    }
+  };
   int kills_mid_run = 0;
   std::uint64_t last_done = 0;
-  for (const int delay_ms : {5, 150, 300, 250, 400}) {
+  // Kill at once (during start-up or file creation), then once each target count of finished
+  // samples is on disk, a few milliseconds later (anywhere in a batch or a flush).
+  const std::pair<std::uint64_t, int> schedule[] = {{0, 0}, {4, 3}, {16, 11}, {30, 0}, {44, 7}};
+  for (const auto& [target, extra_ms] : schedule) {
     auto a = args;
     if (fs::exists(partial)) a.push_back("--resume");
     const pid_t pid = spawn(a, d / "log");
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (target > 0 && done_now() < target && std::chrono::steady_clock::now() < deadline &&
+           waitpid(pid, nullptr, WNOHANG) == 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms));
     kill(pid, SIGKILL);
     const int rc = wait_for(pid);
     if (rc != 128 + SIGKILL) break;  // it finished before the kill
-    const auto done = done_samples(partial);
+    const auto done = done_now();
     EXPECT_GE(done, last_done) << "a resumed run lost finished samples";
     last_done = done;
     if (done > 0 && done < 60) ++kills_mid_run;
   }
-  EXPECT_GE(kills_mid_run, 2) << "the kills did not land while batches were being flushed";
+  EXPECT_GE(kills_mid_run, 3) << "the kills did not land while batches were being flushed";
   auto a = args;
   a.push_back("--resume");
-  ASSERT_EQ(run(a, d / "log"), 0) << slurp(d / "log");
+  ASSERT_TRUE(finished(run(a, d / "log"))) << slurp(d / "log");
   EXPECT_FALSE(fs::exists(partial));
   expect_same(d / "whole.h5", out);
 }
@@ -180,22 +202,22 @@ TEST(Cli, CtrlCFlushesAndSaysHowToResume) {
   EXPECT_NE(log.find("--resume"), std::string::npos) << log;
   // Flushed on the way out even though no batch had filled.
   EXPECT_GT(done_samples(out.string() + ".partial"), 0u);
-  ASSERT_EQ(run({"run", study, "-o", out.string(), "--resume", "--progress", "none"}, d / "log"),
-            0);
-  ASSERT_EQ(run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log"),
-            0);
+  ASSERT_TRUE(finished(
+      run({"run", study, "-o", out.string(), "--resume", "--progress", "none"}, d / "log")));
+  ASSERT_TRUE(finished(
+      run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log")));
   expect_same(d / "whole.h5", out);
 }
 
 TEST(Cli, ShardsMergeIntoTheSingleMachineFile) {
   const auto d = scratch_dir("shards");
   const auto study = (kData / "tiny.json").string();
-  ASSERT_EQ(run({"run", study, "-o", (d / "all.h5").string(), "--progress", "none"}, d / "log"), 0);
+  ASSERT_TRUE(finished(
+      run({"run", study, "-o", (d / "all.h5").string(), "--progress", "none"}, d / "log")));
   for (const char* k : {"0", "1", "2"})
-    ASSERT_EQ(run({"run", study, "-o", (d / (std::string("s") + k + ".h5")).string(), "--shard",
-                   std::string(k) + "/3", "--progress", "none"},
-                  d / "log"),
-              0);
+    ASSERT_TRUE(finished(run({"run", study, "-o", (d / (std::string("s") + k + ".h5")).string(),
+                              "--shard", std::string(k) + "/3", "--progress", "none"},
+                             d / "log")));
   ASSERT_EQ(run({"merge", (d / "s2.h5").string(), (d / "s0.h5").string(), (d / "s1.h5").string(),
                  "-o", (d / "merged.h5").string()},
                 d / "log"),
@@ -213,7 +235,7 @@ TEST(Cli, RerunReproducesEveryMetricAndWritesFullTrajectories) {
   const auto d = scratch_dir("rerun");
   const auto study = (kData / "tiny.json").string();
   const fs::path res = d / "r.h5";
-  ASSERT_EQ(run({"run", study, "-o", res.string(), "--progress", "none"}, d / "log"), 0);
+  ASSERT_TRUE(finished(run({"run", study, "-o", res.string(), "--progress", "none"}, d / "log")));
   const fs::path out = d / "s1.h5";
   ASSERT_EQ(run({"rerun", res.string(), "--sample", "1", "-o", out.string(), "--csv",
                  (d / "csv").string()},

@@ -106,7 +106,7 @@ class MetricsAccumulator final : public flight::Observer {
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d vd_prev_ = Eigen::Vector3d::Zero();
   double last_yaw_ = 0.0;
-  double max_tilt_ = 0.0;
+  double min_cos_tilt_ = 1.0;  // cos of the largest tilt so far
 };
 
 // Wraps an angle difference into [-pi, pi].

@@ -1,0 +1,5 @@
+# Benchmarks (not tests): `quadmc_bench` times the paper scenario end to end and a minimal
+# hand-written loop of the same equations. Results: docs/performance.md.
+add_executable(quadmc_bench bench_flight.cpp hand_loop.cpp)
+target_link_libraries(quadmc_bench PRIVATE quadmc::engine quadmc_options)
+set_target_properties(quadmc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,121 @@
+// quadmc_bench: flights/s and RK4 steps/s of the paper scenario (25 s, full model: gyro,
+// centripetal, drag, wind; BLDC motors; dt = 1 ms) end to end -- flight::fly with the runner's
+// metrics observer, as `quadmc run` flies each variant -- on 1 thread and on all threads, and the
+// ratio to a minimal hand-written loop of the same equations timed in the same run. Medians of
+// several repetitions. Not a test: numbers go to docs/performance.md.
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hand_loop.hpp"
+#include "quadmc/flight/flight.hpp"
+#include "quadmc/runner/metrics.hpp"
+
+using namespace quadmc;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+struct Rate {
+  double flights_per_s, steps_per_s;
+};
+
+// `flights` flights of the paper scenario on `threads` threads; returns the rates.
+Rate time_flights(const FlightConfig& cfg, const Factors& f, int flights, int threads,
+                  bool with_metrics = true) {
+  std::vector<long> steps(flights, 0);
+  tbb::task_arena arena(threads);
+  const auto t0 = Clock::now();
+  arena.execute([&] {
+    tbb::parallel_for(0, flights, [&](int i) {
+      random::Stream turbulence(1, static_cast<std::uint64_t>(i), random::Purpose::turbulence);
+      runner::MetricsAccumulator metrics(cfg, nullptr);
+      flight::Observer* obs[] = {&metrics};
+      const auto out = flight::fly(cfg, f, &turbulence,
+                                   std::span<flight::Observer* const>(obs, with_metrics ? 1 : 0));
+      (void)metrics.finish(out, out.status);
+      steps[i] = out.steps;
+    });
+  });
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  long total = 0;
+  for (long n : steps) total += n;
+  return {flights / s, total / s};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int reps = 5, flights = 8, threads = tbb::info::default_concurrency();
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
+      reps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--flights") && i + 1 < argc)
+      flights = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else {
+      std::printf("usage: quadmc_bench [--reps N] [--flights N] [--threads N]\n");
+      return 2;
+    }
+  }
+  const FlightConfig cfg;  // the paper's scenario and parameters (params.hpp defaults)
+  const Factors full{true, true, true, true, false};
+  const long steps_per_flight = std::lround(cfg.scenario.duration / cfg.integrator.dt);
+  std::printf("paper scenario: %.0f s, dt = %g s, full model, %s motors; %d reps, median\n",
+              cfg.scenario.duration, cfg.integrator.dt,
+              cfg.motor.model == MotorModel::bldc ? "bldc" : "ideal", reps);
+
+  std::vector<double> hand;
+  double checksum = 0;
+  for (int r = 0; r < reps; ++r) {
+    const auto t0 = Clock::now();
+    checksum += bench::hand_loop(cfg, steps_per_flight);
+    hand.push_back(steps_per_flight / std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  const double hand_rate = median(hand);
+
+  auto measure = [&](int n, int count, bool with_metrics = true) {
+    std::vector<double> f, s;
+    for (int r = 0; r < reps; ++r) {
+      const Rate x = time_flights(cfg, full, count, n, with_metrics);
+      f.push_back(x.flights_per_s);
+      s.push_back(x.steps_per_s);
+    }
+    return Rate{median(f), median(s)};
+  };
+  const Rate one = measure(1, std::max(1, flights / threads));
+  const Rate all = measure(threads, flights);
+  const Rate bare = measure(1, std::max(1, flights / threads), false);
+
+  std::printf("hand-written loop (1 thread):  %12.0f RK4 steps/s   (checksum %.3g)\n", hand_rate,
+              checksum);
+  std::printf(
+      "engine, 1 thread:              %12.0f RK4 steps/s  %8.2f flights/s  ratio to hand "
+      "loop %.2f\n",
+      one.steps_per_s, one.flights_per_s, one.steps_per_s / hand_rate);
+  std::printf(
+      "engine, %d threads:             %12.0f RK4 steps/s  %8.2f flights/s  parallel "
+      "efficiency %.1f %%\n",
+      threads, all.steps_per_s, all.flights_per_s,
+      100.0 * all.steps_per_s / (threads * one.steps_per_s));
+  std::printf(
+      "flight::fly alone, 1 thread:    %12.0f RK4 steps/s  (no observer: the metrics "
+      "observer costs %.1f %%)\n",
+      bare.steps_per_s, 100.0 * (bare.steps_per_s / one.steps_per_s - 1.0));
+  std::printf("hardware threads: %u\n", std::thread::hardware_concurrency());
+  return 0;
+}
