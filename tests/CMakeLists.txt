@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test executable per folder under tests/engine (mirroring engine/src/<module>), so a module's
-# tests build and link against that module only.
+# tests build and link against that module only. Each test is labelled with its module
+# (ctest -L model). (gtest_discover_tests cannot carry a list of labels.)
 file(GLOB test_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*)
 foreach(dir ${test_dirs})
   if(NOT IS_DIRECTORY ${dir})
@@ -20,7 +21,7 @@ foreach(dir ${test_dirs})
   target_compile_definitions(${target} PRIVATE
     QUADMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QUADMC_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit;${module}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endforeach()
 
 # The runner's end-to-end tests drive the real `quadmc` executable (kill-and-resume, threads,
