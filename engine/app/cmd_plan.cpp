@@ -1,6 +1,8 @@
 // quadmc plan STUDY.json [--csv]: the sampled parameter table, one row per sample.
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
+#include <memory>
 
 #include "commands.hpp"
 #include "quadmc/study/study.hpp"
