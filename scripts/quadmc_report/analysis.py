@@ -162,23 +162,36 @@ def _e_rotor_check(res, sample, reference):
     if ref not in signals or "rotor_speed" not in signals[ref]:
         return None
     t, w_ref = signals[ref]["t"], signals[ref]["rotor_speed"]
-    worst, compared = 0.0, []
+    # Turbulence moves the rotor speeds within one decimation interval (and the kept points sit
+    # at a fixed phase of the control period), so a decimated integral of a variant flown in
+    # turbulent wind is not comparable: those variants are skipped, and said so.
+    turbulent = wind.wind_spec({"base": res.sample_config(sample)}).turbulence
+    factors = res.variant_factors()
+    pairs, compared, skipped = [], [], []
     for v, name in enumerate(res.variant_names):
         sig = signals.get(name, {})
         if v == reference or "rotor_speed" not in sig or sig["rotor_speed"].shape != w_ref.shape:
+            continue
+        if turbulent and factors[v]["wind"]:
+            skipped.append(name)
             continue
         run = np.flatnonzero((res.sample_id == sample) & (res.variant_id == v))
         if run.size != 1 or res.status[run[0]] != rio.STATUS_OK:
             continue
         recomputed = np.trapz((w_ref - sig["rotor_speed"]) ** 2, t, axis=0)
         stored = np.array([res.metrics[m][run[0]] for m in paper.E_METRICS])
-        scale = np.maximum(np.abs(stored), 1e-12)
-        worst = max(worst, float(np.max(np.abs(recomputed - stored) / scale)))
+        pairs.append((recomputed, stored))
         compared.append(name)
     if not compared:
         return None
+    # Relative to each value, but never to less than 0.1 % of the largest compared value: a
+    # variant that barely differs from the reference (e ~ 1e-5) would otherwise report its
+    # decimation noise as a large relative error.
+    floor = 1e-3 * max(float(np.max(np.abs(s))) for _, s in pairs)
+    worst = max(float(np.max(np.abs(r - s) / np.maximum(np.abs(s), max(floor, 1e-300))))
+                for r, s in pairs)
     return {"sample": sample, "variants": compared, "max_rel_diff": worst,
-            "points": int(t.size)}
+            "points": int(t.size), "skipped_turbulent": skipped}
 
 
 def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = st.DEFAULT_SEED,

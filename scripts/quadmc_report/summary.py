@@ -142,7 +142,9 @@ def _table1(a) -> list:
         "p", f"Independent check of the metric: e_rotor1..4 recomputed here from the stored "
              f"rotor speeds of sample {c['sample']} ({c['points']} points, trapezoid rule) "
              f"differ from the engine's values (every integrator step) by at most "
-             f"{100 * c['max_rel_diff']:.2g} % ({', '.join(c['variants'])}).")]
+             f"{100 * c['max_rel_diff']:.2g} % ({', '.join(c['variants'])})."
+             + (f" Not compared (turbulent wind, not resolved by the kept points): "
+                f"{', '.join(c['skipped_turbulent'])}." if c["skipped_turbulent"] else ""))]
     blocks = [("p", f"e1 = e_rotor_k of variant **{t.e1_variant}**, e2 = of **{t.e2_variant}**, "
                     f"both against **{t.reference}** (units {t.units or 'as in the file'}; "
                     f"mean over {t.n_samples} sample(s)). The paper's numbers are as printed "

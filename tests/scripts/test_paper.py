@@ -113,3 +113,14 @@ def test_e_rotor_check_against_stored_rotor_speeds(tmp_path):
         c = analysis._e_rotor_check(res, 0, res.reference_variant())
         assert c["variants"] == ["no_friction", "full"]
         assert c["max_rel_diff"] == pytest.approx(expected, abs=1e-9)
+
+
+def test_e_rotor_check_skips_variants_in_turbulent_wind(tmp_path):
+    from quadmc_report import analysis
+    study = {"name": "t", "description": "", "seed": 1,
+             "base": {"wind": {"turbulence": {"enabled": True}}}, "factors": {}}
+    path = synthetic.write(tmp_path / "t.h5", n_samples=1, variants=synthetic.PAPER_VARIANTS,
+                           study=study)
+    res = rio.load(path)
+    c = analysis._e_rotor_check(res, 0, res.reference_variant())
+    assert c["variants"] == ["no_friction"] and c["skipped_turbulent"] == ["full"]
