@@ -289,6 +289,7 @@ def distributions(a, outdir: str) -> Optional[str]:
         ax.set_xticks(range(len(keep)), [res.variant_names[i] for i in keep], rotation=35,
                       ha="right", fontsize=6)
         ax.set_ylabel(f"{m}{_unit(res.metric_units.get(m, ''))}", fontsize=8)
+        ax.set_xlabel("variant", fontsize=7)
         ax.tick_params(axis="y", labelsize=7)
     fig.suptitle("Metric distributions per variant (successful runs)", fontsize=10)
     return _save(fig, outdir, "distributions.png")
