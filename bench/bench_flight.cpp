@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -31,29 +33,53 @@ double median(std::vector<double> v) {
 
 struct Rate {
   double flights_per_s, steps_per_s;
+  double steps_per_cpu_s;  // per second of CPU time actually received by the flights
 };
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 // `flights` flights of the paper scenario on `threads` threads; returns the rates.
+// An observer that does nothing: what the flight loop's per-step sample costs by itself.
+struct NullObserver final : flight::Observer {
+  void on_step(const flight::StepSample&) override {}
+};
+
+enum class Observe { metrics, null_observer, none };
+
 Rate time_flights(const FlightConfig& cfg, const Factors& f, int flights, int threads,
-                  bool with_metrics = true) {
+                  Observe observe = Observe::metrics) {
   std::vector<long> steps(flights, 0);
+  std::vector<double> cpu(flights, 0.0);
   tbb::task_arena arena(threads);
   const auto t0 = Clock::now();
   arena.execute([&] {
     tbb::parallel_for(0, flights, [&](int i) {
+      const double c0 = thread_cpu_seconds();
       random::Stream turbulence(1, static_cast<std::uint64_t>(i), random::Purpose::turbulence);
       runner::MetricsAccumulator metrics(cfg, nullptr);
-      flight::Observer* obs[] = {&metrics};
-      const auto out = flight::fly(cfg, f, &turbulence,
-                                   std::span<flight::Observer* const>(obs, with_metrics ? 1 : 0));
+      NullObserver null_observer;
+      flight::Observer* obs[] = {
+          observe == Observe::metrics ? static_cast<flight::Observer*>(&metrics) : &null_observer};
+      const auto out =
+          flight::fly(cfg, f, &turbulence,
+                      std::span<flight::Observer* const>(obs, observe == Observe::none ? 0 : 1));
       (void)metrics.finish(out, out.status);
       steps[i] = out.steps;
+      cpu[i] = thread_cpu_seconds() - c0;
     });
   });
   const double s = std::chrono::duration<double>(Clock::now() - t0).count();
   long total = 0;
-  for (long n : steps) total += n;
-  return {flights / s, total / s};
+  double cpu_total = 0;
+  for (int i = 0; i < flights; ++i) {
+    total += steps[i];
+    cpu_total += cpu[i];
+  }
+  return {flights / s, total / s, total / cpu_total};
 }
 
 }  // namespace
@@ -88,18 +114,20 @@ int main(int argc, char** argv) {
   }
   const double hand_rate = median(hand);
 
-  auto measure = [&](int n, int count, bool with_metrics = true) {
-    std::vector<double> f, s;
+  auto measure = [&](int n, int count, Observe with_metrics = Observe::metrics) {
+    std::vector<double> f, s, c;
     for (int r = 0; r < reps; ++r) {
       const Rate x = time_flights(cfg, full, count, n, with_metrics);
       f.push_back(x.flights_per_s);
       s.push_back(x.steps_per_s);
+      c.push_back(x.steps_per_cpu_s);
     }
-    return Rate{median(f), median(s)};
+    return Rate{median(f), median(s), median(c)};
   };
   const Rate one = measure(1, std::max(1, flights / threads));
   const Rate all = measure(threads, flights);
-  const Rate bare = measure(1, std::max(1, flights / threads), false);
+  const Rate bare = measure(1, std::max(1, flights / threads), Observe::none);
+  const Rate null_obs = measure(1, std::max(1, flights / threads), Observe::null_observer);
 
   std::printf("hand-written loop (1 thread):  %12.0f RK4 steps/s   (checksum %.3g)\n", hand_rate,
               checksum);
@@ -116,6 +144,16 @@ int main(int argc, char** argv) {
       "flight::fly alone, 1 thread:    %12.0f RK4 steps/s  (no observer: the metrics "
       "observer costs %.1f %%)\n",
       bare.steps_per_s, 100.0 * (bare.steps_per_s / one.steps_per_s - 1.0));
+  std::printf(
+      "flight::fly + no-op observer:   %12.0f RK4 steps/s  (the per-step sample alone "
+      "costs %.1f %%)\n",
+      null_obs.steps_per_s, 100.0 * (bare.steps_per_s / null_obs.steps_per_s - 1.0));
+  std::printf(
+      "per CPU-second received:         1 thread %.0f, %d threads %.0f steps/s "
+      "(CPU-time efficiency %.1f %%: below 100 %% is the code's own scaling loss, the rest "
+      "of a low parallel efficiency is other load on the machine)\n",
+      one.steps_per_cpu_s, threads, all.steps_per_cpu_s,
+      100.0 * all.steps_per_cpu_s / one.steps_per_cpu_s);
   std::printf("hardware threads: %u\n", std::thread::hardware_concurrency());
   return 0;
 }

@@ -105,6 +105,19 @@ double wrap_angle(double a) {
   return std::remainder(a, 2.0 * std::numbers::pi);
 }
 
+namespace {
+// cos of the tilt = vertical component of the rotor axis, (R_t e_y)_y = cos(gamma) cos(theta);
+// from the unit quaternion when the state is at hand (no trigonometry per step).
+double cos_tilt(const flight::StepSample& s) {
+  if (s.state) {
+    const auto& x = *s.state;
+    const double qx = x[model::idx::attitude + 1], qz = x[model::idx::attitude + 3];
+    return 1.0 - 2.0 * (qx * qx + qz * qz);
+  }
+  return std::cos(s.euler.x()) * std::cos(s.euler.y());
+}
+}  // namespace
+
 void ReferenceTrack::push(const flight::StepSample& s) {
   const double row[kStride] = {s.t,
                                s.rotor_speed[0],
@@ -173,7 +186,7 @@ void MetricsAccumulator::on_start(const flight::StepSample& s) {
   vd_prev_ = s.desired_velocity;
   last_position_ = s.position;
   last_yaw_ = s.euler.z();
-  min_cos_tilt_ = std::cos(s.euler.x()) * std::cos(s.euler.y());
+  min_cos_tilt_ = cos_tilt(s);
 }
 
 void MetricsAccumulator::on_step(const flight::StepSample& s) {
@@ -190,7 +203,7 @@ void MetricsAccumulator::on_step(const flight::StepSample& s) {
   total_time_ += h;
   if (prev_maneuvering_) desired_position_ += 0.5 * (vd_prev_ + s.desired_velocity) * h;
   // acos is decreasing: the largest tilt has the smallest cosine (one acos at the end).
-  min_cos_tilt_ = std::min(min_cos_tilt_, std::cos(s.euler.x()) * std::cos(s.euler.y()));
+  min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt(s));
   f_prev_ = f;
   t_prev_ = s.t;
   prev_maneuvering_ = s.maneuvering;
