@@ -128,6 +128,15 @@ def _sensitivity(res, pairing, level, n_boot, seed, notes):
     return method, rows
 
 
+def sensitivity_variant(a) -> Optional[str]:
+    """The variant whose sensitivity the report shows: the one with the most factors on."""
+    names = {r["variant"] for r in a.sensitivity}
+    if not names:
+        return None
+    order = sorted(range(a.res.n_variants), key=lambda v: -sum(a.res.variant_factors()[v].values()))
+    return next(a.res.variant_names[v] for v in order if a.res.variant_names[v] in names)
+
+
 def _trajectory_sample(res) -> Optional[int]:
     return min(res.trajectories) if res.trajectories else None
 
@@ -151,7 +160,7 @@ def _wind_check(res, spec, sample):
     return None
 
 
-def _e_rotor_check(res, sample, reference):
+def e_rotor_check(res, sample, reference):
     """Recompute e_rotor1..4 from the stored (decimated) rotor speeds by the trapezoid rule and
     compare with the engine's metrics, which use every integrator step: an independent check of
     the Table I metric. Agreement is to the decimation error (about 1e-3 relative), not bits."""
@@ -228,4 +237,4 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
     return Analysis(res, pairing, design, reference, effects, shares, used, method, sens,
                     paper.table1(res, pairing, n_boot, seed),
                     paper.inertia_comparison(res, pairing), spec, sample_spec, check,
-                    _e_rotor_check(res, sample, reference), sample, settings, notes)
+                    e_rotor_check(res, sample, reference), sample, settings, notes)

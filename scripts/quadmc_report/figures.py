@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from . import analysis  # noqa: E402
 from . import paper  # noqa: E402
 from . import wind  # noqa: E402
 from .io import base_config  # noqa: E402
@@ -295,18 +296,10 @@ def distributions(a, outdir: str) -> Optional[str]:
     return _save(fig, outdir, "distributions.png")
 
 
-def _sensitivity_variant(a) -> Optional[str]:
-    names = {r["variant"] for r in a.sensitivity}
-    if not names:
-        return None
-    order = sorted(range(a.res.n_variants), key=lambda v: -sum(a.res.variant_factors()[v].values()))
-    return next(a.res.variant_names[v] for v in order if a.res.variant_names[v] in names)
-
-
 def sensitivity(a, outdir: str) -> Optional[str]:
     """Sobol S1/ST bars (saltelli design) or a Spearman rank-correlation map, for the variant
     with the most factors on."""
-    variant = _sensitivity_variant(a)
+    variant = analysis.sensitivity_variant(a)
     if variant is None:
         return None
     grid = a.sensitivity[0]["grid"] if a.sensitivity else ""

@@ -9,6 +9,7 @@ from typing import Dict, List
 
 import numpy as np
 
+from . import analysis
 from . import paper
 from . import statistics as st
 from . import tables
@@ -61,8 +62,7 @@ def _findings(a) -> list:
             f"{c.name} {'reproduced' if c.passed else 'NOT reproduced'} ({fmt(c.ours, 3)} vs "
             f"paper {fmt(c.paper, 3)})" for c in a.table1.checks) + ".")
     if a.sensitivity_method == "sobol" and a.sensitivity:
-        from .figures import _sensitivity_variant
-        v = _sensitivity_variant(a)
+        v = analysis.sensitivity_variant(a)
         for m in [m for m in HEADLINE_METRICS if any(r["metric"] == m for r in a.sensitivity)]:
             g = a.sensitivity[0]["grid"]
             best = max((r for r in a.sensitivity
@@ -211,8 +211,7 @@ def _sensitivity(a) -> list:
         return [("p", "No varied continuous parameters in this study.")]
     if not a.sensitivity:
         return [("p", "No parameter/metric pair with variation to analyse.")]
-    from .figures import _sensitivity_variant
-    variant = _sensitivity_variant(a)
+    variant = analysis.sensitivity_variant(a)
     grid = a.sensitivity[0]["grid"]
     rows = [r for r in a.sensitivity if r["variant"] == variant and r["grid"] == grid]
     if a.sensitivity_method == "sobol":

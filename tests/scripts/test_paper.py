@@ -110,7 +110,7 @@ def test_e_rotor_check_against_stored_rotor_speeds(tmp_path):
         path = synthetic.write(tmp_path / f"e{scale}.h5", n_samples=2,
                                variants=synthetic.PAPER_VARIANTS, metric_fn=metrics(scale))
         res = rio.load(path)
-        c = analysis._e_rotor_check(res, 0, res.reference_variant())
+        c = analysis.e_rotor_check(res, 0, res.reference_variant())
         assert c["variants"] == ["no_friction", "full"]
         assert c["max_rel_diff"] == pytest.approx(expected, abs=1e-9)
 
@@ -122,5 +122,5 @@ def test_e_rotor_check_skips_variants_in_turbulent_wind(tmp_path):
     path = synthetic.write(tmp_path / "t.h5", n_samples=1, variants=synthetic.PAPER_VARIANTS,
                            study=study)
     res = rio.load(path)
-    c = analysis._e_rotor_check(res, 0, res.reference_variant())
+    c = analysis.e_rotor_check(res, 0, res.reference_variant())
     assert c["variants"] == ["no_friction"] and c["skipped_turbulent"] == ["full"]
