@@ -1,5 +1,8 @@
 #include "quadmc/random/sobol.hpp"
 
+#include "quadmc/random/stream.hpp"
+
+#include <bit>
 #include <stdexcept>
 #include <string>
 
@@ -71,11 +74,34 @@ Sobol::Sobol(unsigned dimensions) : dims_(dimensions) {
   }
 }
 
+Sobol::Sobol(unsigned dimensions, std::uint64_t scramble_seed) : Sobol(dimensions) {
+  scrambled_ = true;
+  for (unsigned j = 0; j < dims_; ++j) {
+    Stream s(scramble_seed, j, Purpose::sobol_scramble);
+    // Row r of L (output digit r, digit 0 = bit 31) has a 1 on the diagonal and random bits
+    // for the more significant input digits.
+    std::array<std::uint32_t, kBits> row{};
+    for (unsigned r = 0; r < kBits; ++r) {
+      const std::uint32_t diag = std::uint32_t{1} << (kBits - 1 - r);
+      const std::uint32_t above = r == 0 ? 0u : ~((diag << 1) - 1u);
+      row[r] = diag | (static_cast<std::uint32_t>(s.next_u64() >> 32) & above);
+    }
+    for (auto& v : v_[j]) {
+      std::uint32_t out = 0;
+      for (unsigned r = 0; r < kBits; ++r)
+        if (std::popcount(row[r] & v) & 1) out |= std::uint32_t{1} << (kBits - 1 - r);
+      v = out;
+    }
+    shift_[j] = static_cast<std::uint32_t>(s.next_u64() >> 32);
+  }
+}
+
 double Sobol::coordinate(std::uint64_t i, unsigned j) const noexcept {
   std::uint64_t g = i ^ (i >> 1);  // Gray code: consecutive points differ in one direction number
   std::uint32_t x = 0;
   for (unsigned k = 0; g != 0 && k < kBits; ++k, g >>= 1)
     if (g & 1u) x ^= v_[j][k];
+  if (scrambled_) return (static_cast<double>(x ^ shift_[j]) + 0.5) * 0x1.0p-32;
   return static_cast<double>(x) * 0x1.0p-32;
 }
 

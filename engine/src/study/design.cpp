@@ -21,9 +21,15 @@ std::uint64_t below(random::Stream& s, std::uint64_t n) {
   return k < n ? k : n - 1;
 }
 
+std::shared_ptr<const random::Sobol> make_sobol(unsigned dims, std::uint64_t seed, bool scramble) {
+  return scramble ? std::make_shared<const random::Sobol>(dims, seed)
+                  : std::make_shared<const random::Sobol>(dims);
+}
+
 }  // namespace
 
-Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed)
+Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed,
+               bool scramble)
     : kind_(kind), samples_(samples), dims_(dimensions), seed_(seed) {
   if (dimensions > max_dimensions(kind))
     throw std::invalid_argument("design supports at most " + std::to_string(max_dimensions(kind)) +
@@ -45,10 +51,10 @@ Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, s
       break;
     }
     case DesignKind::sobol:
-      if (dims_ > 0) state_ = std::make_shared<random::Sobol>(static_cast<unsigned>(dims_));
+      if (dims_ > 0) state_ = make_sobol(static_cast<unsigned>(dims_), seed_, scramble);
       break;
     case DesignKind::saltelli:
-      if (dims_ > 0) state_ = std::make_shared<random::Sobol>(static_cast<unsigned>(2 * dims_));
+      if (dims_ > 0) state_ = make_sobol(static_cast<unsigned>(2 * dims_), seed_, scramble);
       break;
   }
 }

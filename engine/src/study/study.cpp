@@ -481,7 +481,7 @@ Study parse_study(const json& j, const ParseOptions& options) {
     if (!it->is_object()) {
       c.expected("/sampling", *it, "an object {design, samples, allow_large}");
     } else {
-      c.keys(*it, "/sampling", {"design", "samples", "allow_large"});
+      c.keys(*it, "/sampling", {"design", "samples", "allow_large", "scramble"});
       if (auto d = it->find("design"); d != it->end()) {
         const auto* pos = d->is_string() ? std::find(std::begin(kDesignNames),
                                                      std::end(kDesignNames), d->get<std::string>())
@@ -497,6 +497,12 @@ Study parse_study(const json& j, const ParseOptions& options) {
         else
           s.sampling.samples = n->get<std::uint64_t>();
       }
+      if (auto a = it->find("scramble"); a != it->end()) {
+        if (!a->is_boolean())
+          c.expected("/sampling/scramble", *a, "true or false");
+        else
+          s.sampling.scramble = a->get<bool>();
+      }
       if (auto a = it->find("allow_large"); a != it->end()) {
         if (!a->is_boolean())
           c.expected("/sampling/allow_large", *a, "true or false");
@@ -506,7 +512,12 @@ Study parse_study(const json& j, const ParseOptions& options) {
     }
   }
   const std::size_t k = s.random_parameters.size();
-  if (k > Design::max_dimensions(s.sampling.design)) {
+  if (s.sampling.scramble && s.sampling.design != DesignKind::sobol &&
+      s.sampling.design != DesignKind::saltelli) {
+    c.add("/sampling/scramble", "found true with the " +
+                                    std::string(kDesignNames[static_cast<int>(s.sampling.design)]) +
+                                    " design, expected scrambling only with sobol or saltelli");
+  } else if (k > Design::max_dimensions(s.sampling.design)) {
     c.add("/parameters", "found " + std::to_string(k) + " random parameters, expected at most " +
                              std::to_string(Design::max_dimensions(s.sampling.design)) +
                              " for the " + kDesignNames[static_cast<int>(s.sampling.design)] +
@@ -520,7 +531,7 @@ Study parse_study(const json& j, const ParseOptions& options) {
           "found " + std::to_string(s.sampling.samples) +
               ", expected at most 10000000 for lhs (its permutations are held in memory)");
   } else if (s.sampling.samples <= (std::uint64_t{1} << 31)) {
-    s.design.emplace(s.sampling.design, s.sampling.samples, k, s.seed);
+    s.design.emplace(s.sampling.design, s.sampling.samples, k, s.seed, s.sampling.scramble);
   } else {
     c.add("/sampling/samples",
           "found " + std::to_string(s.sampling.samples) + ", expected at most 2^31");
@@ -634,6 +645,8 @@ Study parse_study(const json& j, const ParseOptions& options) {
                    {"trajectory_samples", s.outputs.trajectory_samples},
                    {"trajectory_decimation", s.outputs.trajectory_decimation},
                    {"run_time_limit_s", s.outputs.run_time_limit_s}}}};
+  // Only when on, so that the canonical form (and its hash) of unscrambled studies is unchanged.
+  if (s.sampling.scramble) s.canonical["sampling"]["scramble"] = true;
   return s;
 }
 

@@ -63,3 +63,31 @@ TEST(Sobol, PointFillsAllCoordinatesAndRejectsBadDimensions) {
 
 }  // namespace
 }  // namespace quadmc::random
+
+namespace quadmc::random {
+namespace {
+
+// Scrambling keeps the (0,m)-property of every coordinate (one point per 2^-m interval in the
+// first 2^m points), moves the points, and is a pure function of the seed.
+TEST(Sobol, ScrambledPointsKeepStratificationAndDependOnTheSeed) {
+  const Sobol plain(8), a(8, 1), b(8, 1), c(8, 2);
+  const unsigned n = 256;
+  for (unsigned d = 0; d < 8; ++d) {
+    std::vector<int> hits(n, 0);
+    bool moved = false, seeded = false;
+    for (unsigned i = 0; i < n; ++i) {
+      const double x = a.coordinate(i, d);
+      ASSERT_GT(x, 0.0);
+      ASSERT_LT(x, 1.0);
+      ++hits[static_cast<unsigned>(x * n)];
+      EXPECT_EQ(x, b.coordinate(i, d));
+      moved = moved || x != plain.coordinate(i, d);
+      seeded = seeded || x != c.coordinate(i, d);
+    }
+    EXPECT_TRUE(std::all_of(hits.begin(), hits.end(), [](int h) { return h == 1; })) << d;
+    EXPECT_TRUE(moved && seeded) << d;
+  }
+}
+
+}  // namespace
+}  // namespace quadmc::random

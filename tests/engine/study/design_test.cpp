@@ -84,6 +84,21 @@ TEST(Design, SaltelliHasTheExpectedRowsAndStructure) {
   EXPECT_THROW(Design(DesignKind::saltelli, 4, 17, 0), std::invalid_argument);
 }
 
+// Scrambled Saltelli keeps the structure (AB^(m) = A except column m-1 from B).
+TEST(Design, ScrambledSaltelliKeepsTheStructure) {
+  const std::size_t k = 3;
+  const Design d(DesignKind::saltelli, 8, k, 7, true), plain(DesignKind::saltelli, 8, k, 7);
+  std::vector<double> a(k), b(k), ab(k), p(k);
+  d.point(0, a);
+  d.point(k + 1, b);
+  plain.point(0, p);
+  EXPECT_NE(a, p);
+  for (std::size_t m = 1; m <= k; ++m) {
+    d.point(m, ab);
+    for (std::size_t j = 0; j < k; ++j) EXPECT_EQ(ab[j], j == m - 1 ? b[j] : a[j]);
+  }
+}
+
 // Through a study: saltelli rows times the grid, quantile transform applied per parameter.
 TEST(Design, StudySaltelliCountsAndValues) {
   const Study st = parse_study(

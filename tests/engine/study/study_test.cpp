@@ -223,6 +223,24 @@ TEST(Study, ParametersMustKeepTheConfigPhysical) {
   EXPECT_TRUE(mentions(issues, "/parameters/0/grid/1", "a string"));
 }
 
+TEST(Study, ScrambleIsOnlyForSobolDesignsAndAppearsInTheCanonicalFormWhenOn) {
+  const json j =
+      json::parse(R"({"name": "s", "sampling": {"design": "sobol", "samples": 4, "scramble": true},
+      "parameters": [{"pointer": "/wind/direction", "uniform": {"lower": 0, "upper": 1}}]})");
+  const Study s = parse_study(j);
+  EXPECT_EQ(s.canonical["sampling"]["scramble"], true);
+  EXPECT_EQ(parse_study(s.canonical).canonical, s.canonical);
+  EXPECT_NE(sample_values(s, 0)[0], 0.5);  // unscrambled row 0 would be the point 0.5
+  json plain = j;
+  plain["sampling"].erase("scramble");
+  EXPECT_FALSE(parse_study(plain).canonical["sampling"].contains("scramble"));
+  EXPECT_EQ(sample_values(parse_study(plain), 0)[0], 0.5);
+  json lhs = j;
+  lhs["sampling"]["design"] = "lhs";
+  const auto issues = issues_of(lhs);
+  EXPECT_TRUE(mentions(issues, "/sampling/scramble", "only with sobol or saltelli"));
+}
+
 TEST(Study, LargeStudiesNeedAnExplicitFlag) {
   const json j{{"name", "big"},
                {"sampling", {{"samples", 30000}}},

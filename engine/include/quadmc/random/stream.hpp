@@ -12,13 +12,15 @@
 namespace quadmc::random {
 
 // Distinct purposes get disjoint streams for the same sample.
-// lhs_permutation/lhs_jitter: the Latin hypercube's per-dimension permutations and per-row offsets.
+// lhs_permutation/lhs_jitter: the Latin hypercube's per-dimension permutations and per-row offsets;
+// sobol_scramble: the scrambling matrices and shifts of a scrambled Sobol design.
 enum class Purpose : std::uint64_t {
   parameters = 1,
   turbulence = 2,
   bootstrap = 3,
   lhs_permutation = 4,
   lhs_jitter = 5,
+  sobol_scramble = 6,
   test = 99
 };
 

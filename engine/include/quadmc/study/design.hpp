@@ -17,6 +17,7 @@ struct SamplingSpec {
   DesignKind design = DesignKind::random;
   std::uint64_t samples = 1;  // random/lhs/sobol: rows; saltelli: N base samples
   bool allow_large = false;   // permit more runs than the study limit
+  bool scramble = false;      // sobol/saltelli: scrambled Sobol points keyed by the seed
 };
 
 // The rows of a design for k random parameters.
@@ -25,14 +26,16 @@ struct SamplingSpec {
 //   lhs:      u[r][j] = (perm_j[r] + U[r][j]) / n: perm_j a Fisher-Yates permutation of 0..n-1
 //             from Stream(seed, j, lhs_permutation), U[r][j] from Stream(seed, r, lhs_jitter):
 //             each of the n strata of every dimension holds exactly one row.
-//   sobol:    row r is Sobol point r + 1 (the origin is skipped), Joe-Kuo directions, unscrambled.
+//   sobol:    row r is Sobol point r + 1 (the origin is skipped), Joe-Kuo directions; scrambled
+//             (random::Sobol's matrix scrambling + digital shift, keyed by the seed) if asked.
 //   saltelli: N base samples, rows = N (k + 2); row i (k + 2) + m is, for base sample i,
 //             m = 0: A_i; m = 1..k: AB^(m)_i (A_i with column m-1 taken from B_i); m = k + 1: B_i.
 //             A_i and B_i are the first and last k coordinates of the 2k-dimensional Sobol point
 //             i + 1 (Saltelli 2010; the SALib order without second-order rows).
 class Design {
  public:
-  Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed);
+  Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed,
+         bool scramble = false);
 
   DesignKind kind() const noexcept { return kind_; }
   std::size_t dimensions() const noexcept { return dims_; }
