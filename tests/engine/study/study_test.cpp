@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <thread>
 
 #include "quadmc/random/stream.hpp"
 
@@ -91,6 +92,32 @@ TEST(Study, SampleValuesArePureAndIndependentOfCallOrder) {
   j2["seed"] = 12;
   const Study other_seed = parse_study(j2);
   EXPECT_NE(sample_values(other_seed, 0), forward[0]);
+}
+
+// Samples computed by several threads in interleaved order equal the serial ones bit for bit
+// (the design state is shared read-only; each sample builds its own streams).
+TEST(Study, SampleValuesAreIdenticalSerialAndThreaded) {
+  for (const char* design : {"random", "lhs", "sobol", "saltelli"}) {
+    const Study s = parse_study(json{
+        {"name", "threads"},
+        {"seed", 3},
+        {"parameters",
+         {{{"pointer", "/wind/gusts/1/peak"}, {"uniform", {{"lower", 1.0}, {"upper", 5.0}}}},
+          {{"pointer", "/vehicle/mass"}, {"normal", {{"mean", 1.0}, {"sd", 0.1}, {"lower", 0.5}}}},
+          {{"pointer", "/wind/direction"}, {"grid", {0.0, 1.0}}}}},
+        {"sampling", {{"design", design}, {"samples", 64}}}});
+    const std::uint64_t n = s.sample_count();
+    std::vector<std::vector<double>> serial(n), threaded(n);
+    for (std::uint64_t k = 0; k < n; ++k) serial[k] = sample_values(s, k);
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < 4; ++t)
+      pool.emplace_back([&, t] {
+        for (std::uint64_t k = n - 1 - t; k < n; k -= std::min<std::uint64_t>(4, k + 1))
+          threaded[k] = sample_values(s, k);
+      });
+    for (auto& th : pool) th.join();
+    EXPECT_EQ(threaded, serial) << design;
+  }
 }
 
 TEST(Study, CanonicalFormRoundTrips) {
