@@ -75,8 +75,8 @@ def _findings(a) -> list:
         items.append(f"Engine wind vs eq (18)-(19) recomputed in Python: max difference "
                      f"{a.wind_check['max_abs_diff']:.2g} m/s.")
     if a.e_rotor_check is not None:
-        items.append(f"e_rotor metrics vs recomputed from the stored rotor speeds: max relative "
-                     f"difference {100 * a.e_rotor_check['max_rel_diff']:.2g} %.")
+        items.append(f"e_rotor metrics vs recomputed from the stored (decimated) rotor speeds: "
+                     f"max relative difference {100 * a.e_rotor_check['max_rel_diff']:.2g} %.")
     return [("p", "- " + "\n- ".join(items))]
 
 
@@ -126,6 +126,12 @@ def _definitions(a) -> list:
     return blocks
 
 
+def _decimation(a) -> str:
+    outputs = a.res.study.get("outputs", {}) if isinstance(a.res.study, dict) else {}
+    d = outputs.get("trajectory_decimation") if isinstance(outputs, dict) else None
+    return f", every {d}th step" if d else ""
+
+
 def _table1(a) -> list:
     t = a.table1
     if t is None:
@@ -139,10 +145,12 @@ def _table1(a) -> list:
             r[3] = f"{fmt(t.e2[k])} {_ci(*t.e2_ci[:, k])}"
     c = a.e_rotor_check
     check = [] if c is None else [(
-        "p", f"Independent check of the metric: e_rotor1..4 recomputed here from the stored "
-             f"rotor speeds of sample {c['sample']} ({c['points']} points, trapezoid rule) "
-             f"differ from the engine's values (every integrator step) by at most "
-             f"{100 * c['max_rel_diff']:.2g} % ({', '.join(c['variants'])})."
+        "p", f"Cross-check of the metric: e_rotor1..4 recomputed here from the stored "
+             f"rotor speeds of sample {c['sample']} ({c['points']} kept points"
+             f"{_decimation(a)}, trapezoid rule) differ from the engine's values (every "
+             f"integrator step) by at most {100 * c['max_rel_diff']:.2g} % "
+             f"({', '.join(c['variants'])}); the agreement is limited by the decimation "
+             "(`quadmc rerun` keeps every step)."
              + (f" Not compared (turbulent wind, not resolved by the kept points): "
                 f"{', '.join(c['skipped_turbulent'])}." if c["skipped_turbulent"] else ""))]
     blocks = [("p", f"e1 = e_rotor_k of variant **{t.e1_variant}**, e2 = of **{t.e2_variant}**, "

@@ -168,6 +168,23 @@ def test_report_of_a_real_engine_file(tmp_path):
         assert (tmp_path / "rep" / name).stat().st_size > 0, name
     for name in ("fig4_gusts.png", "fig5_profile.png", "effects.png", "distributions.png"):
         assert_png(tmp_path / "rep" / "figures" / name)
+    # Independent checks of the engine by the report's own Python, on the real file:
+    from quadmc_report import analysis
+    from quadmc_report import io as rio
+    a = analysis.analyse(rio.load(str(h5)), n_boot=N_BOOT)
+    if a.wind_check is not None:  # eq (18)-(19) in Python == the C++ wind, to round-off
+        assert a.wind_check["max_abs_diff"] < 1e-9, a.wind_check
+    # The e_rotor recomputation is limited by the trajectory decimation; `quadmc rerun` keeps
+    # every integrator step, and then Python's trapezoid must equal the engine's metric.
+    if not any(line.split()[:1] == ["rerun"] for line in probe.stdout.splitlines()):
+        return
+    rerun = tmp_path / "rerun.h5"
+    r = subprocess.run([binary, "rerun", str(h5), "--sample", "0", "-o", str(rerun)],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    b = analysis.analyse(rio.load(str(rerun)), n_boot=N_BOOT)
+    assert b.e_rotor_check is not None and b.e_rotor_check["max_rel_diff"] < 1e-9, \
+        b.e_rotor_check
 
 
 @pytest.mark.skipif(not os.access(CHROMIUM, os.X_OK), reason="chromium not installed")
