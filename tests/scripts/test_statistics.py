@@ -243,3 +243,18 @@ def test_sobol_first_order_is_stable_under_a_large_offset():
     s1, st_ = ishigami_analytic()
     assert np.allclose(out["S1"], s1, atol=SOBOL_TOL), out["S1"]
     assert np.allclose(out["ST"], st_, atol=SOBOL_TOL), out["ST"]
+
+
+def test_bootstrap_interval_covers_the_true_mean_about_95_percent_of_the_time():
+    """400 synthetic studies of 30 samples each (skewed effects, exponential): the percentile
+    interval should cover the true mean in about 95 % of them. Bound [0.88, 0.99]: the binomial
+    sd at 400 trials is 1.1 %, and the percentile bootstrap undercovers slightly at n = 30 for a
+    skewed law (a known small-sample bias of about 1-3 %)."""
+    rng = np.random.Generator(np.random.PCG64(77))
+    hits = 0
+    trials = 400
+    for i in range(trials):
+        x = rng.exponential(1.0, size=30)
+        _, lo, hi, _ = st.mean_with_ci(x, n_boot=500, seed=i)
+        hits += int(lo[0] <= 1.0 <= hi[0])
+    assert 0.88 <= hits / trials <= 0.99, hits / trials
