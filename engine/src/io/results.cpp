@@ -158,6 +158,7 @@ void copy_trajectories(hid_t dst_parent, const TrajectorySource& src) {
   if (src.group != "/" && !h5::exists(f, src.group)) return;
   h5::Handle g = h5::open_group(f, src.group);
   for (const auto& name : h5::child_names(g)) {
+    if (!src.only.empty() && name != src.only) continue;
     if (h5::exists(dst_parent, name))
       throw std::runtime_error("trajectories " + name + " appear twice (from " + src.file.string() +
                                ")");
@@ -436,7 +437,7 @@ void PartialFile::finalize(const fs::path& out) {
       if (k < r.sample_count && r.sample_done(k)) files.emplace_back(k, e.path());
     }
     std::sort(files.begin(), files.end());
-    for (const auto& [k, p] : files) sources.push_back({p, "/"});
+    for (const auto& [k, p] : files) sources.push_back({p, "/", ""});
   }
   const fs::path tmp = out.string() + ".tmp";
   write_results(tmp, r, sources);
@@ -489,8 +490,19 @@ void merge_results(std::span<const fs::path> inputs, const fs::path& out) {
   m.shard = "0/1";
   m.complete = true;
   m.created_utc = now_utc();
+  // Kept trajectories in sample order, as a single-machine run writes them.
+  std::vector<std::pair<std::uint64_t, TrajectorySource>> found;
+  for (const auto& p : inputs) {
+    h5::Handle f = h5::open_file(p, false);
+    h5::Handle g = h5::open_group(f, "trajectories");
+    for (const auto& name : h5::child_names(g))
+      if (name.rfind("sample_", 0) == 0)
+        found.push_back({std::stoull(name.substr(7)), {p, "/trajectories", name}});
+  }
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<TrajectorySource> sources;
-  for (const auto& p : inputs) sources.push_back({p, "/trajectories"});
+  for (auto& [k, src] : found) sources.push_back(std::move(src));
   const fs::path tmp = out.string() + ".tmp";
   write_results(tmp, m, sources);
   fs::rename(tmp, out);

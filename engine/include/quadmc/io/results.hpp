@@ -92,6 +92,7 @@ struct SampleRows {
 struct TrajectorySource {
   std::filesystem::path file;
   std::string group;
+  std::string only;  // copy just this sample_<K> group (empty: every one)
 };
 
 // Writes a complete (compressed, chunked) file, copying every sample_<K> group of `sources`
