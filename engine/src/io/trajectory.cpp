@@ -83,8 +83,9 @@ void write_csv(const std::filesystem::path& file, const Trajectory& traj) {
     first = true;
     for (const auto& s : traj.signals)
       for (std::size_t c = 0; c < s.width; ++c) {
-        // %.17g round-trips every double exactly.
-        std::snprintf(buf, sizeof buf, "%.17g", r < s.rows() ? s.data[r * s.width + c] : 0.0);
+        // %.17g round-trips every double exactly; a shorter signal leaves its cells empty.
+        buf[0] = '\0';
+        if (r < s.rows()) std::snprintf(buf, sizeof buf, "%.17g", s.data[r * s.width + c]);
         os << (first ? "" : ",") << buf;
         first = false;
       }

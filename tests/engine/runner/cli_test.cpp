@@ -243,7 +243,15 @@ TEST(Cli, RerunReproducesEveryMetricAndWritesFullTrajectories) {
             0)
       << slurp(d / "log");
   EXPECT_NE(slurp(d / "log").find("identical bit for bit"), std::string::npos);
-  EXPECT_TRUE(fs::exists(d / "csv" / "sample_1_gyro+wind.csv"));
+  {
+    std::ifstream csv(d / "csv" / "sample_1_gyro+wind.csv");
+    std::string header, first;
+    std::getline(csv, header);
+    std::getline(csv, first);
+    EXPECT_EQ(header.rfind("t[s],position_x[m],position_y[m],position_z[m],", 0), 0u) << header;
+    EXPECT_NE(header.find("rotor_speed_4[rad/s]"), std::string::npos) << header;
+    EXPECT_EQ(first.rfind("0,", 0), 0u) << first;  // t = 0 first
+  }
   // Full trajectories (every step) agree with the stored decimated ones at every 10th step.
   const auto stored = io::read_trajectories(res, 1);
   const auto full = io::read_trajectories(out, 1);
