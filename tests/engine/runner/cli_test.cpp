@@ -191,21 +191,28 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
 TEST(Cli, CtrlCFlushesAndSaysHowToResume) {
   const auto d = scratch_dir("sigint");
   const auto study = (kData / "kill.json").string();
+  // Time an uninterrupted single-thread run, then interrupt another half-way (works on a slow
+  // sanitizer build as on a fast one).
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(finished(
+      run({"run", study, "-o", (d / "whole.h5").string(), "--threads", "1", "--progress", "none"},
+          d / "log")));
+  const auto whole = std::chrono::steady_clock::now() - t0;
   const fs::path out = d / "r.h5";
   const pid_t pid = spawn({"run", study, "-o", out.string(), "--threads", "1", "--progress", "none",
                            "--flush-every", "1000"},
                           d / "log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  std::this_thread::sleep_for(whole / 2);
   kill(pid, SIGINT);
   ASSERT_EQ(wait_for(pid), 130) << slurp(d / "log");
   const auto log = slurp(d / "log");
   EXPECT_NE(log.find("--resume"), std::string::npos) << log;
-  // Flushed on the way out even though no batch had filled.
-  EXPECT_GT(done_samples(out.string() + ".partial"), 0u);
+  // Flushed on the way out even though no batch of 1000 had filled.
+  const auto done = done_samples(out.string() + ".partial");
+  EXPECT_GT(done, 0u);
+  EXPECT_LT(done, 60u);
   ASSERT_TRUE(finished(
       run({"run", study, "-o", out.string(), "--resume", "--progress", "none"}, d / "log")));
-  ASSERT_TRUE(finished(
-      run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log")));
   expect_same(d / "whole.h5", out);
 }
 
