@@ -9,6 +9,10 @@
 
 #include "quadmc/flight/flight.hpp"
 
+// The replaced operator new/delete below forward to malloc/free by design; GCC 12 at -O2 with
+// sanitizers inlines them into the test and flags the pairing as mismatched (a false positive).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 namespace {
 long g_allocations = 0;
 bool g_counting = false;
