@@ -424,8 +424,17 @@ void check(const FlightConfig& cfg, std::vector<Issue>& issues, const std::strin
   positive("/motor/torque_constant", m.torque_constant);
   positive("/motor/voltage_max", m.voltage_max);
   const auto& w = cfg.wind;
-  for (std::size_t i = 0; i < w.gusts.size(); ++i)
-    positive("/wind/gusts/" + std::to_string(i) + "/duration", w.gusts[i].duration);
+  non_negative("/wind/initial_speed", w.initial_speed);
+  for (std::size_t i = 0; i < w.gusts.size(); ++i) {
+    const std::string g = "/wind/gusts/" + std::to_string(i);
+    positive(g + "/duration", w.gusts[i].duration);
+    non_negative(g + "/peak", w.gusts[i].peak);
+    // eq (18) chains each step from the speed before it: steps must come in time order.
+    if (i > 0 && w.gusts[i].start < w.gusts[i - 1].start)
+      c.add(prefix + g + "/start", "found " + json(w.gusts[i].start).dump() +
+                                       ", expected a start no earlier than the previous step's " +
+                                       json(w.gusts[i - 1].start).dump() + " s");
+  }
   non_negative("/wind/max_speed", w.max_speed);
   positive("/wind/profile_ref_altitude", w.profile_ref_altitude);
   positive("/wind/turbulence/min_altitude", w.turbulence.min_altitude);

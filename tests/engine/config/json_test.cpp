@@ -144,6 +144,16 @@ TEST(ConfigJson, PhysicalRangesAreChecked) {
                   .empty());
 }
 
+TEST(ConfigJson, GustStepsMustBeInTimeOrderWithNonNegativeSpeeds) {
+  const json gusts = json::array({json{{"start", 5.0}, {"peak", 1.0}, {"duration", 1.0}},
+                                  json{{"start", 2.0}, {"peak", -1.0}, {"duration", 1.0}}});
+  const auto issues = issues_of(json{{"wind", {{"gusts", gusts}, {"initial_speed", -0.5}}}});
+  EXPECT_TRUE(mentions(issues, "/wind/gusts/1/start", "no earlier than the previous step's 5.0"));
+  EXPECT_TRUE(mentions(issues, "/wind/gusts/1/peak", ">= 0"));
+  EXPECT_TRUE(mentions(issues, "/wind/initial_speed", ">= 0"));
+  EXPECT_FALSE(mentions(issues, "/wind/gusts/0/start"));
+}
+
 TEST(ConfigJson, FromJsonThrowsWithEveryIssue) {
   try {
     (void)from_json(json{{"vehicle", {{"mass", "x"}, {"arm_lenght", 1}}}});
