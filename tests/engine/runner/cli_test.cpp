@@ -162,7 +162,7 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
   std::uint64_t last_done = 0;
   // Kill at once (during start-up or file creation), then once each target count of finished
   // samples is on disk, a few milliseconds later (anywhere in a batch or a flush).
-  const std::pair<std::uint64_t, int> schedule[] = {{0, 0}, {4, 3}, {16, 11}, {30, 0}, {44, 7}};
+  const std::pair<std::uint64_t, int> schedule[] = {{0, 0}, {3, 3}, {10, 11}, {20, 0}, {30, 7}};
   for (const auto& [target, extra_ms] : schedule) {
     auto a = args;
     if (fs::exists(partial)) a.push_back("--resume");
@@ -178,7 +178,7 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
     const auto done = done_now();
     EXPECT_GE(done, last_done) << "a resumed run lost finished samples";
     last_done = done;
-    if (done > 0 && done < 60) ++kills_mid_run;
+    if (done > 0 && done < 40) ++kills_mid_run;
   }
   EXPECT_GE(kills_mid_run, 3) << "the kills did not land while batches were being flushed";
   auto a = args;
@@ -210,7 +210,7 @@ TEST(Cli, CtrlCFlushesAndSaysHowToResume) {
   // Flushed on the way out even though no batch of 1000 had filled.
   const auto done = done_samples(out.string() + ".partial");
   EXPECT_GT(done, 0u);
-  EXPECT_LT(done, 60u);
+  EXPECT_LT(done, 40u);
   ASSERT_TRUE(finished(
       run({"run", study, "-o", out.string(), "--resume", "--progress", "none"}, d / "log")));
   expect_same(d / "whole.h5", out);
