@@ -46,8 +46,9 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
 // Fill every field of the sample at (t, x) with the held inputs u.
 void fill_sample(StepSample& s, const FlightConfig& cfg, const Factors& f, double t,
                  const model::StateVector& x, const model::Inputs& u) {
+  (void)f;
   model::Outputs out;
-  (void)model::derivative(cfg, f, t, x, u, &out);
+  model::motor_and_wind_outputs(cfg, t, x, u, out);
   const Eigen::Matrix3d R = model::rotation_of(x);
   s.t = t;
   s.state = &x;

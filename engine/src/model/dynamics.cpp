@@ -7,6 +7,19 @@
 
 namespace quadmc::model {
 
+void motor_and_wind_outputs(const FlightConfig& cfg, double t, const StateVector& x,
+                            const Inputs& u, Outputs& out) {
+  const RotorArray w = rotor_speeds(x);
+  const bool is_ideal = cfg.motor.model == MotorModel::ideal;
+  for (int k = 0; k < kRotors; ++k) {
+    const MotorPoint p = is_ideal ? ideal(cfg.motor, cfg.vehicle, w[k])
+                                  : bldc(cfg.motor, cfg.vehicle, w[k], u.rotor_speed_cmd[k]);
+    out.motor_voltage[k] = p.voltage;
+    out.motor_current[k] = p.current;
+  }
+  out.wind_inertial = mean_wind(cfg.wind, t, x[idx::position + 1]) + u.turbulence;
+}
+
 StateVector derivative(const FlightConfig& cfg, const Factors& f, double t, const StateVector& x,
                        const Inputs& u, Outputs* out) {
   const Vehicle& veh = cfg.vehicle;

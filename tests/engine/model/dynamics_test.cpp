@@ -399,6 +399,27 @@ TEST(Dynamics, OutputsReportMotorsWindAndTotals) {
   EXPECT_LT((o.torque_body - I.cwiseProduct(d.segment<3>(idx::omega))).norm(), tol(kRoundOff));
 }
 
+// The recorders' cheap path gives exactly derivative()'s motor and wind outputs (bit for bit:
+// the golden metrics and rerun checks depend on it), for both motor models.
+TEST(Dynamics, MotorAndWindOutputsEqualThoseOfTheDerivative) {
+  for (const MotorModel model : {MotorModel::bldc, MotorModel::ideal}) {
+    FlightConfig c;
+    c.motor.model = model;
+    const double wh = hover_speed(c.vehicle);
+    const StateVector x = state_at({0.3, 2.5, -1}, {0.4, -0.2, 0.1}, {1, 0.1, -0.05},
+                                   {0.2, -0.1, 0.3}, {wh + 3, wh - 7, wh + 1, wh});
+    Inputs u;
+    u.rotor_speed_cmd = {wh + 20, wh - 15, wh, wh + 5};
+    u.turbulence = {0.2, -0.1, 0.3};
+    Outputs full, cheap;
+    (void)derivative(c, all_factors(), 10.5, x, u, &full);
+    motor_and_wind_outputs(c, 10.5, x, u, cheap);
+    EXPECT_EQ(cheap.motor_voltage, full.motor_voltage);
+    EXPECT_EQ(cheap.motor_current, full.motor_current);
+    EXPECT_EQ(cheap.wind_inertial, full.wind_inertial);
+  }
+}
+
 TEST(Dynamics, Rk4IsFourthOrderOnTheFullModel) {
   // Full model: every factor, bldc motors off their commands (the stiff speed loop is excited),
   // wind in a smooth part of a gust step, a turbulence input; no velocity component crosses 0

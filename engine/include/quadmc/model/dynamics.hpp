@@ -25,6 +25,11 @@ struct Outputs {
   Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();    // N m, total torque
 };
 
+// Only the motor and wind outputs at (t, x, u) (force_body, torque_body untouched): the same
+// functions derivative() uses, without the rest of the right-hand side, for per-step recorders.
+void motor_and_wind_outputs(const FlightConfig& cfg, double t, const StateVector& x,
+                            const Inputs& u, Outputs& out);
+
 // dx/dt. `out` (optional) receives the algebraic outputs at this point.
 StateVector derivative(const FlightConfig& cfg, const Factors& f, double t, const StateVector& x,
                        const Inputs& u, Outputs* out = nullptr);
