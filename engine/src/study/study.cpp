@@ -163,15 +163,21 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
         ok = false;
       }
   };
-  auto obj = [&](std::vector<std::string> valid) {
+  // The distribution's object: only `required` and `optional` keys, and every required key present
+  // (a missing one is an issue, never a silently dropped parameter).
+  auto obj = [&](const std::vector<std::string>& required,
+                 const std::vector<std::string>& optional = {}) {
     if (!d.is_object()) {
       c.expected(kp, d, "an object");
       return false;
     }
+    std::vector<std::string> valid = required;
+    valid.insert(valid.end(), optional.begin(), optional.end());
     c.keys(d, kp, valid);
-    for (const auto& k : valid)
-      if (k != "lower" && k != "upper" && k != "weights" && !d.contains(k)) {
-        c.add(kp + "/" + k, "missing, expected a number");
+    for (const auto& k : required)
+      if (!d.contains(k)) {
+        c.add(kp + "/" + k, k == "values" ? "missing, expected a non-empty list of values"
+                                          : "missing, expected a number");
         ok = false;
       }
     return true;
@@ -221,8 +227,6 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
       random::Uniform u;
       bool fine = d.contains("lower") && c.number(d["lower"], kp + "/lower", u.lower);
       fine = d.contains("upper") && c.number(d["upper"], kp + "/upper", u.upper) && fine;
-      if (!d.contains("lower")) c.add(kp + "/lower", "missing, expected a number");
-      if (!d.contains("upper")) c.add(kp + "/upper", "missing, expected a number");
       if (fine && !(u.lower < u.upper))
         c.add(kp + "/upper", "found " + json(u.upper).dump() +
                                  ", expected upper > lower = " + json(u.lower).dump());
@@ -232,7 +236,7 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
     }
     case ParameterKind::normal: {
       need_numeric();
-      if (!obj({"mean", "sd", "lower", "upper"})) break;
+      if (!obj({"mean", "sd"}, {"lower", "upper"})) break;
       random::Normal n;
       bool fine = d.contains("mean") && c.number(d["mean"], kp + "/mean", n.mean);
       fine = d.contains("sd") && c.number(d["sd"], kp + "/sd", n.sd) && fine;
@@ -284,7 +288,7 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
       break;
     }
     case ParameterKind::choice: {
-      if (!obj({"values", "weights"})) break;
+      if (!obj({"values"}, {"weights"})) break;
       random::Choice ch;
       const auto v = d.find("values");
       if (v == d.end() || !v->is_array() || v->empty()) {
