@@ -7,10 +7,27 @@ option(QUADMC_BUILD_BENCH "Build the benchmark programs in bench/" ON)
 option(QUADMC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QUADMC_NATIVE "Tune for this machine's CPU (-march=native); breaks bit-for-bit portability" OFF)
 option(QUADMC_WERROR "Treat warnings as errors on project targets" ON)
+# The right-hand side spans several modules; inlining across them is measured in
+# docs/performance.md.
+option(QUADMC_LTO "Link-time optimisation in Release and RelWithDebInfo builds" ON)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Link-time optimisation for Release and RelWithDebInfo, not for the sanitizer build. It only
+# inlines across translation units: with -ffp-contract=off it changes no computed value
+# (checked: every metric of the studies/ files came out the same bit for bit).
+if(QUADMC_LTO AND NOT QUADMC_SANITIZE)
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT quadmc_ipo_ok OUTPUT quadmc_ipo_why LANGUAGES CXX)
+  if(quadmc_ipo_ok)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELEASE ON)
+    set(CMAKE_INTERPROCEDURAL_OPTIMIZATION_RELWITHDEBINFO ON)
+  else()
+    message(STATUS "quadmc: link-time optimisation not supported here: ${quadmc_ipo_why}")
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -34,6 +51,9 @@ target_compile_options(quadmc_options INTERFACE -Wall -Wextra -Wpedantic
                        $<$<BOOL:${QUADMC_WERROR}>:-Werror>
                        # Bit-for-bit reproducibility: no FMA contraction, no fast-math.
                        -ffp-contract=off
+                       # sqrt becomes one instruction instead of a call kept for errno; every
+                       # value stays the same (IEEE sqrt is correctly rounded either way).
+                       -fno-math-errno
                        $<$<BOOL:${QUADMC_NATIVE}>:-march=native>)
 if(QUADMC_SANITIZE)
   target_compile_options(quadmc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
