@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -43,12 +44,12 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
   return m;
 }
 
-// Fill every field of the sample at (t, x) with the held inputs u.
-void fill_sample(StepSample& s, const FlightConfig& cfg, const Factors& f, double t,
+// Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
+void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const model::Inputs& u) {
-  (void)f;
+  const FlightConfig& cfg = plant.cfg;
   model::Outputs out;
-  model::motor_and_wind_outputs(cfg, t, x, u, out);
+  model::motor_outputs(cfg, x, u, out);
   const Eigen::Matrix3d R = model::rotation_of(x);
   s.t = t;
   s.state = &x;
@@ -61,7 +62,9 @@ void fill_sample(StepSample& s, const FlightConfig& cfg, const Factors& f, doubl
   s.rotor_speed_cmd = u.rotor_speed_cmd;
   s.motor_current = out.motor_current;
   s.motor_voltage = out.motor_voltage;
-  s.wind_inertial = out.wind_inertial;  // the ambient wind, whether or not factor W is on
+  // The ambient wind, whether or not factor W is on.
+  s.wind_inertial = with_wind ? model::ambient_wind(plant, t, x, u)
+                              : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   s.desired_velocity = desired_velocity(cfg.scenario, t);
   s.maneuvering = maneuvering(cfg.scenario, t);
   s.voltage_saturated = 0;
@@ -103,6 +106,10 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       throw std::invalid_argument("wind.turbulence.enabled but no turbulence stream was given");
     }
 
+    const model::Plant plant(cfg);
+    bool with_wind = false;
+    for (const Observer* o : observers) with_wind = with_wind || o->reads_wind();
+
     model::StateVector x = model::initial_state();
     model::Inputs u;
     control::ControllerState cs;
@@ -113,7 +120,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
 
     StepSample sample;
     if (!observers.empty()) {
-      fill_sample(sample, cfg, factors, t, x, u);
+      fill_sample(sample, plant, with_wind, t, x, u);
       for (Observer* o : observers) o->on_start(sample);
     }
 
@@ -130,12 +137,12 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
         // Held over the step; the same draws in every variant (see flight.hpp).
         const double y = x[model::idx::position + 1];
         const Eigen::Vector3d v_rel =
-            model::rotation_of(x) * model::velocity_body(x) - model::mean_wind(cfg.wind, t, y);
+            model::rotation_of(x) * model::velocity_body(x) - plant.wind.at(t, y);
         ts = model::turbulence::step(ts, cfg.wind.turbulence, dt, y, v_rel.norm(), *turbulence);
         u.turbulence = model::turbulence::inertial(ts, cfg.wind, y, v_rel.norm());
       }
 
-      x = model::step(cfg, factors, t, x, u, dt);
+      x = model::step(plant, factors, t, x, u, dt);
       t = static_cast<double>(n + 1) * dt;
       outcome.steps = n + 1;
 
@@ -146,7 +153,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       }
 
       if (!observers.empty()) {
-        fill_sample(sample, cfg, factors, t, x, u);
+        fill_sample(sample, plant, with_wind, t, x, u);
         for (Observer* o : observers) o->on_step(sample);
       }
       if (verdict.status != Status::ok) {

@@ -7,8 +7,7 @@
 
 namespace quadmc::model {
 
-void motor_and_wind_outputs(const FlightConfig& cfg, double t, const StateVector& x,
-                            const Inputs& u, Outputs& out) {
+void motor_outputs(const FlightConfig& cfg, const StateVector& x, const Inputs& u, Outputs& out) {
   const RotorArray w = rotor_speeds(x);
   const bool is_ideal = cfg.motor.model == MotorModel::ideal;
   for (int k = 0; k < kRotors; ++k) {
@@ -17,11 +16,20 @@ void motor_and_wind_outputs(const FlightConfig& cfg, double t, const StateVector
     out.motor_voltage[k] = p.voltage;
     out.motor_current[k] = p.current;
   }
-  out.wind_inertial = mean_wind(cfg.wind, t, x[idx::position + 1]) + u.turbulence;
+}
+
+Eigen::Vector3d ambient_wind(const Plant& p, double t, const StateVector& x, const Inputs& u) {
+  return p.wind.at(t, x[idx::position + 1]) + u.turbulence;
 }
 
 StateVector derivative(const FlightConfig& cfg, const Factors& f, double t, const StateVector& x,
                        const Inputs& u, Outputs* out) {
+  return derivative(Plant(cfg), f, t, x, u, out);
+}
+
+StateVector derivative(const Plant& plant, const Factors& f, double t, const StateVector& x,
+                       const Inputs& u, Outputs* out) {
+  const FlightConfig& cfg = plant.cfg;
   const Vehicle& veh = cfg.vehicle;
   // Factor switches as 0/1 multipliers: the same arithmetic runs for every variant.
   const double C = f.centripetal ? 1.0 : 0.0;
@@ -55,7 +63,7 @@ StateVector derivative(const FlightConfig& cfg, const Factors& f, double t, cons
   const Eigen::Vector3d F_T(0.0, total_thrust(veh, w), 0.0);
   const Eigen::Vector3d& A = Eigen::Vector3d::Map(veh.drag_coeff.data());
   const Eigen::Vector3d F_drag = -(A.array() * V.array().abs() * V.array()).matrix();
-  const Eigen::Vector3d v_wind = mean_wind(cfg.wind, t, x[idx::position + 1]) + u.turbulence;
+  const Eigen::Vector3d v_wind = ambient_wind(plant, t, x, u);
   const Eigen::Vector3d n = R.col(1);  // rotor axis R_t e_y in the inertial frame
   const Eigen::Vector3d F_wind = R.transpose() * wind_force_inertial(veh, cfg.wind, n, v_wind);
   const Eigen::Vector3d F = F_G + F_T + D * F_drag + W * F_wind;

@@ -9,7 +9,13 @@ namespace quadmc::model {
 
 StateVector step(const FlightConfig& cfg, const Factors& f, double t, const StateVector& x,
                  const Inputs& u, double dt) {
-  const auto rhs = [&](double tt, const StateVector& xx) { return derivative(cfg, f, tt, xx, u); };
+  return step(Plant(cfg), f, t, x, u, dt);
+}
+
+StateVector step(const Plant& p, const Factors& f, double t, const StateVector& x, const Inputs& u,
+                 double dt) {
+  const FlightConfig& cfg = p.cfg;
+  const auto rhs = [&](double tt, const StateVector& xx) { return derivative(p, f, tt, xx, u); };
   StateVector xn;
   if (cfg.integrator.kind == IntegratorKind::dopri5) {
     Dopri5Options opt;

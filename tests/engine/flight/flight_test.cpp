@@ -56,6 +56,26 @@ TEST(Flight, ObserverSeesEveryStepInOrder) {
   EXPECT_FALSE(a.samples[4000].maneuvering);
 }
 
+// The wind is evaluated for the sample only if some observer reads it; nothing else changes.
+TEST(Flight, SampleWindOnlyWhenAnObserverReadsIt) {
+  FlightConfig cfg;
+  cfg.scenario.duration = 2.0;
+  Recorder without(false), with(true), alone(false);
+  Observer* both[] = {&without, &with};
+  ASSERT_EQ(fly(cfg, testing::full(), nullptr, both).status, Status::ok);
+  Observer* one[] = {&alone};
+  ASSERT_EQ(fly(cfg, testing::full(), nullptr, one).status, Status::ok);
+  ASSERT_EQ(alone.samples.size(), with.samples.size());
+  for (std::size_t n = 0; n < with.samples.size(); n += 97) {
+    EXPECT_TRUE(with.samples[n].wind.allFinite());
+    EXPECT_EQ(without.samples[n].wind, with.samples[n].wind);  // one sample, shared
+    EXPECT_TRUE(alone.samples[n].wind.array().isNaN().all());
+    EXPECT_EQ(alone.samples[n].state, with.samples[n].state);
+    EXPECT_EQ(alone.samples[n].voltage, with.samples[n].voltage);
+  }
+  EXPECT_GT(with.samples.back().wind.norm(), 0.0);
+}
+
 // Commands change only at control updates: the update at t = n dt (n a multiple of the ratio)
 // is held over steps n .. n + ratio - 1, i.e. the samples at t = (n+1) dt .. (n+ratio) dt.
 TEST(Flight, CommandsAreHeldBetweenControlUpdates) {

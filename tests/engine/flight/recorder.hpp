@@ -18,6 +18,8 @@ struct Recorded {
 
 class Recorder : public Observer {
  public:
+  explicit Recorder(bool wind = true) : wind_(wind) {}
+  bool reads_wind() const override { return wind_; }
   void on_start(const StepSample& s) override {
     ++starts;
     initial = copy(s);
@@ -34,6 +36,7 @@ class Recorder : public Observer {
   Outcome outcome;
 
  private:
+  bool wind_;
   static Recorded copy(const StepSample& s) {
     return {s.t,           s.position,        s.velocity_body, s.velocity_inertial,
             s.euler,       s.omega_body,      s.wind_inertial, s.desired_velocity,

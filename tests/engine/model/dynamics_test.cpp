@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
@@ -413,12 +414,16 @@ TEST(Dynamics, MotorAndWindOutputsEqualThoseOfTheDerivative) {
     u.turbulence = {0.2, -0.1, 0.3};
     Outputs full, cheap;
     (void)derivative(c, all_factors(), 10.5, x, u, &full);
-    motor_and_wind_outputs(c, 10.5, x, u, cheap);
+    motor_outputs(c, x, u, cheap);
     EXPECT_EQ(cheap.motor_voltage, full.motor_voltage);
     EXPECT_EQ(cheap.motor_current, full.motor_current);
-    EXPECT_EQ(cheap.wind_inertial, full.wind_inertial);
+    EXPECT_EQ(ambient_wind(Plant(c), 10.5, x, u), full.wind_inertial);
   }
 }
+
+// A plant refers to its configuration; building one from a temporary would dangle.
+static_assert(!std::is_constructible_v<Plant, FlightConfig&&>);
+static_assert(std::is_constructible_v<Plant, const FlightConfig&>);
 
 TEST(Dynamics, Rk4IsFourthOrderOnTheFullModel) {
   // Full model: every factor, bldc motors off their commands (the stiff speed loop is excited),

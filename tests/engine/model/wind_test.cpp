@@ -2,6 +2,7 @@
 // and force (eq 10-12 generalised).
 #include "quadmc/model/wind.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -62,6 +63,41 @@ TEST(Wind, GustNeverExceedsTheAdmissibleMaximumAndChainsFromTheClippedSpeed) {
   o.gusts = {{0.0, 4.0, 2.0}, {1.0, 0.0, 2.0}};
   EXPECT_NEAR(gust_speed(o, 1.0), 2.0, tol(kRoundOff));
   EXPECT_NEAR(gust_speed(o, 2.0), 1.0, tol(kRoundOff));
+}
+
+// Eq (18) walked from the start at every call, as written in MODEL.md: the oracle for MeanWind,
+// which works each step's starting speed out once.
+double gust_by_walking_the_chain(const Wind& w, double t) {
+  const auto clip = [&](double v) { return std::clamp(v, 0.0, w.max_speed); };
+  const auto along = [](const GustStep& s, double v0, double tt) {
+    if (tt >= s.start + s.duration) return s.peak;
+    return v0 + 0.5 * (s.peak - v0) * (1.0 - std::cos(pi * (tt - s.start) / s.duration));
+  };
+  double speed = clip(w.initial_speed), v0 = speed;
+  const GustStep* prev = nullptr;
+  for (const GustStep& s : w.gusts) {
+    if (t < s.start) break;
+    v0 = prev ? clip(along(*prev, v0, s.start)) : speed;
+    speed = clip(along(s, v0, t));
+    prev = &s;
+  }
+  return speed;
+}
+
+TEST(Wind, PrecomputedChainEqualsWalkingItAtEveryCallBitForBit) {
+  Wind fig4;  // the defaults
+  Wind clipped;
+  clipped.initial_speed = 7.0;  // above max_speed: starts clipped
+  clipped.gusts = {{1.0, 8.0, 2.0}, {2.5, 1.0, 2.0}, {2.5, 3.0, 0.5}, {6.0, 0.0, 1.0}};
+  Wind none;
+  none.gusts.clear();
+  for (const Wind& w : {fig4, clipped, none}) {
+    const MeanWind field(w);
+    for (int i = -100; i <= 26'000; ++i) {
+      const double t = i * 1e-3;
+      ASSERT_EQ(field.gust_speed(t), gust_by_walking_the_chain(w, t)) << "t = " << t;
+    }
+  }
 }
 
 TEST(Wind, AltitudeProfileAt0_1_10_50m) {

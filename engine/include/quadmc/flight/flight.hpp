@@ -37,7 +37,7 @@ struct StepSample {
   RotorArray rotor_speed_cmd{};                                 // rad/s, held command
   RotorArray motor_current{};                                   // A
   RotorArray motor_voltage{};                                   // V
-  Eigen::Vector3d wind_inertial = Eigen::Vector3d::Zero();      // m/s
+  Eigen::Vector3d wind_inertial = Eigen::Vector3d::Zero();      // m/s (NaN: no observer reads it)
   Eigen::Vector3d desired_velocity = Eigen::Vector3d::Zero();   // inertial, m/s
   bool maneuvering = false;                                     // t >= scenario.maneuver_start
   int voltage_saturated = 0;  // how many motors are at a voltage limit
@@ -56,6 +56,9 @@ class Observer {
   virtual void on_start(const StepSample& initial) { (void)initial; }
   virtual void on_step(const StepSample& s) = 0;
   virtual void on_finish(const Outcome& outcome) { (void)outcome; }
+  // False if this observer never reads StepSample::wind_inertial: when no observer does, the
+  // flight loop leaves it NaN and saves the wind's evaluation at every step.
+  virtual bool reads_wind() const { return true; }
 };
 
 struct Limits {

@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include "quadmc/config/params.hpp"
+#include "quadmc/model/plant.hpp"
 #include "quadmc/model/state.hpp"
 
 namespace quadmc::model {
@@ -25,12 +26,16 @@ struct Outputs {
   Eigen::Vector3d torque_body = Eigen::Vector3d::Zero();    // N m, total torque
 };
 
-// Only the motor and wind outputs at (t, x, u) (force_body, torque_body untouched): the same
-// functions derivative() uses, without the rest of the right-hand side, for per-step recorders.
-void motor_and_wind_outputs(const FlightConfig& cfg, double t, const StateVector& x,
-                            const Inputs& u, Outputs& out);
+// Only some outputs at (t, x, u), with the same functions derivative() uses and without the rest
+// of the right-hand side, for per-step recorders: the motors' voltages and currents, and the
+// ambient wind (gust * profile + turbulence).
+void motor_outputs(const FlightConfig& cfg, const StateVector& x, const Inputs& u, Outputs& out);
+Eigen::Vector3d ambient_wind(const Plant& p, double t, const StateVector& x, const Inputs& u);
 
 // dx/dt. `out` (optional) receives the algebraic outputs at this point.
+StateVector derivative(const Plant& p, const Factors& f, double t, const StateVector& x,
+                       const Inputs& u, Outputs* out = nullptr);
+// The same, working out the plant's constants on every call (for tests and one-off use).
 StateVector derivative(const FlightConfig& cfg, const Factors& f, double t, const StateVector& x,
                        const Inputs& u, Outputs* out = nullptr);
 

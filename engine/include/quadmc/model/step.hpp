@@ -11,6 +11,9 @@
 
 namespace quadmc::model {
 
+StateVector step(const Plant& p, const Factors& f, double t, const StateVector& x, const Inputs& u,
+                 double dt);
+// The same, working out the plant's constants on every call (for tests and one-off use).
 StateVector step(const FlightConfig& cfg, const Factors& f, double t, const StateVector& x,
                  const Inputs& u, double dt);
 

@@ -11,10 +11,36 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "quadmc/config/params.hpp"
 
 namespace quadmc::model {
+
+// The mean wind of one configuration, with what depends only on it worked out once: the
+// direction and the speed each gust step starts from (the chain of eq 18). The right-hand side
+// evaluates the wind four times per RK4 step; this leaves it one cosine (inside a step) and one
+// power (the profile) per evaluation. The free functions below are the same computation.
+class MeanWind {
+ public:
+  explicit MeanWind(const Wind& w);
+  double gust_speed(double t) const;      // eq (18) [m/s]
+  double profile_factor(double y) const;  // eq (19)
+  const Eigen::Vector3d& direction() const { return direction_; }
+  Eigen::Vector3d at(double t, double y) const;  // gust * profile * e_w [m/s], inertial
+
+ private:
+  struct Step {
+    GustStep gust;
+    double v0;  // the chain's (clipped) speed at gust.start
+  };
+  std::vector<Step> steps_;
+  double initial_speed_;  // clipped V_w0
+  double max_speed_;
+  double profile_ref_altitude_;
+  double profile_exponent_;
+  Eigen::Vector3d direction_;
+};
 
 // Gust speed V_gust(t) of eq (18) [m/s].
 double gust_speed(const Wind& w, double t);

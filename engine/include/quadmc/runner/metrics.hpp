@@ -72,6 +72,7 @@ class ReferenceRecorder final : public flight::Observer {
     track_.push(s);
   }
   void on_step(const flight::StepSample& s) override { track_.push(s); }
+  bool reads_wind() const override { return false; }
 
  private:
   ReferenceTrack& track_;
@@ -84,6 +85,7 @@ class MetricsAccumulator final : public flight::Observer {
   MetricsAccumulator(const FlightConfig& cfg, const ReferenceTrack* reference);
   void on_start(const flight::StepSample& s) override;
   void on_step(const flight::StepSample& s) override;
+  bool reads_wind() const override { return false; }
 
   // Final values given this run's and its reference's outcomes.
   MetricValues finish(const flight::Outcome& own, flight::Status reference_status) const;
