@@ -5,6 +5,11 @@
 namespace quadmc::flight {
 
 Verdict check_divergence(const model::StateVector& x, const Limits& limits) {
+  return check_divergence(x, model::rotation_of(x), limits);
+}
+
+Verdict check_divergence(const model::StateVector& x, const Eigen::Matrix3d& R,
+                         const Limits& limits) {
   if (!x.allFinite()) return {Status::diverged, "non-finite state", 0.0};
   const double speed = model::velocity_body(x).norm();
   if (speed > limits.max_speed) return {Status::diverged, "speed |V| [m/s]", speed};
@@ -13,7 +18,7 @@ Verdict check_divergence(const model::StateVector& x, const Limits& limits) {
   const double dist = model::position(x).norm();
   if (dist > limits.max_distance) return {Status::diverged, "distance |xi| [m]", dist};
   // Yg component of the rotor axis R_t e_y: cos(theta) cos(gamma); negative beyond 90 degrees.
-  const double up = model::rotation_of(x)(1, 1);
+  const double up = R(1, 1);
   if (up < 0.0) return {Status::tilt_exceeded, "rotor axis . Yg", up};
   return {};
 }

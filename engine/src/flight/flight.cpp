@@ -45,12 +45,12 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
 }
 
 // Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
+// R is the rotation of x.
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
-                 const model::StateVector& x, const model::Inputs& u) {
+                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u) {
   const FlightConfig& cfg = plant.cfg;
   model::Outputs out;
   model::motor_outputs(cfg, x, u, out);
-  const Eigen::Matrix3d R = model::rotation_of(x);
   s.t = t;
   s.state = &x;
   s.position = model::position(x);
@@ -111,6 +111,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
     for (const Observer* o : observers) with_wind = with_wind || o->reads_wind();
 
     model::StateVector x = model::initial_state();
+    Eigen::Matrix3d R = model::rotation_of(x);  // kept in step with x's attitude
     model::Inputs u;
     control::ControllerState cs;
     GroundState ground;
@@ -120,14 +121,14 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
 
     StepSample sample;
     if (!observers.empty()) {
-      fill_sample(sample, plant, with_wind, t, x, u);
+      fill_sample(sample, plant, with_wind, t, x, R, u);
       for (Observer* o : observers) o->on_start(sample);
     }
 
     for (long n = 0; n < n_steps; ++n) {
       t = static_cast<double>(n) * dt;
       if (n % ratio == 0) {
-        const control::Update up = control::update(gains, cs, measure(x, model::rotation_of(x)),
+        const control::Update up = control::update(gains, cs, measure(x, R),
                                                    reference(cfg.scenario, t), t);
         cs = up.state;
         u.rotor_speed_cmd = up.rotor_speed_cmd;
@@ -137,7 +138,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
         // Held over the step; the same draws in every variant (see flight.hpp).
         const double y = x[model::idx::position + 1];
         const Eigen::Vector3d v_rel =
-            model::rotation_of(x) * model::velocity_body(x) - plant.wind.at(t, y);
+            R * model::velocity_body(x) - plant.wind.at(t, y);
         ts = model::turbulence::step(ts, cfg.wind.turbulence, dt, y, v_rel.norm(), *turbulence);
         u.turbulence = model::turbulence::inertial(ts, cfg.wind, y, v_rel.norm());
       }
@@ -147,13 +148,14 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       outcome.steps = n + 1;
 
       const Contact contact = apply_ground_contact(ground, x);
-      Verdict verdict = check_divergence(x, limits);
+      R = model::rotation_of(x);
+      Verdict verdict = check_divergence(x, R, limits);
       if (verdict.status == Status::ok && contact == Contact::touched_down) {
         verdict = {Status::crashed, "altitude after lift-off [m]", x[model::idx::position + 1]};
       }
 
       if (!observers.empty()) {
-        fill_sample(sample, plant, with_wind, t, x, u);
+        fill_sample(sample, plant, with_wind, t, x, R, u);
         for (Observer* o : observers) o->on_step(sample);
       }
       if (verdict.status != Status::ok) {
