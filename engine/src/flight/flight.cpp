@@ -128,8 +128,8 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
     for (long n = 0; n < n_steps; ++n) {
       t = static_cast<double>(n) * dt;
       if (n % ratio == 0) {
-        const control::Update up = control::update(gains, cs, measure(x, R),
-                                                   reference(cfg.scenario, t), t);
+        const control::Update up =
+            control::update(gains, cs, measure(x, R), reference(cfg.scenario, t), t);
         cs = up.state;
         u.rotor_speed_cmd = up.rotor_speed_cmd;
         model::follow_command(cfg.motor, u.rotor_speed_cmd, x);
@@ -137,10 +137,11 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       if (turbulent) {
         // Held over the step; the same draws in every variant (see flight.hpp).
         const double y = x[model::idx::position + 1];
-        const Eigen::Vector3d v_rel =
-            R * model::velocity_body(x) - plant.wind.at(t, y);
-        ts = model::turbulence::step(ts, cfg.wind.turbulence, dt, y, v_rel.norm(), *turbulence);
-        u.turbulence = model::turbulence::inertial(ts, cfg.wind, y, v_rel.norm());
+        const Eigen::Vector3d v_rel = R * model::velocity_body(x) - plant.wind.at(t, y);
+        const model::turbulence::Scales sc =
+            model::turbulence::scales(cfg.wind.turbulence, y, v_rel.norm());
+        ts = model::turbulence::step(ts, sc, dt, *turbulence);
+        u.turbulence = model::turbulence::inertial(ts, sc, plant.wind.direction());
       }
 
       x = model::step(plant, factors, t, x, u, dt);

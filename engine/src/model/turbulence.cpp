@@ -62,7 +62,10 @@ State stationary_start(random::Stream& rng) {
 
 State step(const State& s, const Turbulence& p, double dt, double altitude, double airspeed,
            random::Stream& rng) {
-  const Scales sc = scales(p, altitude, airspeed);
+  return step(s, scales(p, altitude, airspeed), dt, rng);
+}
+
+State step(const State& s, const Scales& sc, double dt, random::Stream& rng) {
   // Always draw the same number of normals, in the same order.
   const double nu = rng.normal(), nv = rng.normal(), n1 = rng.normal(), n2 = rng.normal();
   State o;
@@ -86,16 +89,22 @@ State step(const State& s, const Turbulence& p, double dt, double altitude, doub
 }
 
 Eigen::Vector3d components(const State& s, const Turbulence& p, double altitude, double airspeed) {
-  const Scales sc = scales(p, altitude, airspeed);
+  return components(s, scales(p, altitude, airspeed));
+}
+
+Eigen::Vector3d components(const State& s, const Scales& sc) {
   return {sc.sigma_u * s.u, sc.sigma_v * s.v, sc.sigma_w * ((1.0 - kSqrt3) * s.w1 + kSqrt3 * s.w2)};
 }
 
 Eigen::Vector3d inertial(const State& s, const Wind& wind, double altitude, double airspeed) {
-  const Eigen::Vector3d c = components(s, wind.turbulence, altitude, airspeed);
-  const double cp = std::cos(wind.direction), sp = std::sin(wind.direction);
-  const Eigen::Vector3d e_long{cp, 0.0, -sp};
-  const Eigen::Vector3d e_lat{-sp, 0.0, -cp};
-  return c[0] * e_long + c[1] * e_lat + c[2] * Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e_w{std::cos(wind.direction), 0.0, -std::sin(wind.direction)};
+  return inertial(s, scales(wind.turbulence, altitude, airspeed), e_w);
+}
+
+Eigen::Vector3d inertial(const State& s, const Scales& sc, const Eigen::Vector3d& e_w) {
+  const Eigen::Vector3d c = components(s, sc);
+  const Eigen::Vector3d e_lat{e_w.z(), 0.0, -e_w.x()};  // e_y x e_w = [-sin psi_w, 0, -cos psi_w]
+  return c[0] * e_w + c[1] * e_lat + c[2] * Eigen::Vector3d::UnitY();
 }
 
 }  // namespace quadmc::model::turbulence

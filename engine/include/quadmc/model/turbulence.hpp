@@ -43,12 +43,18 @@ State stationary_start(random::Stream& rng);
 // Advance by dt at the given altitude [m] and airspeed [m/s]; draws kNormalsPerStep normals.
 State step(const State& s, const Turbulence& p, double dt, double altitude, double airspeed,
            random::Stream& rng);
+// The same with the scales at hand (the flight loop works them out once per step for step()
+// and inertial()).
+State step(const State& s, const Scales& sc, double dt, random::Stream& rng);
 
 // Turbulent velocity [u, v, w] along (longitudinal, lateral, vertical) [m/s].
 Eigen::Vector3d components(const State& s, const Turbulence& p, double altitude, double airspeed);
+Eigen::Vector3d components(const State& s, const Scales& sc);
 
 // The same in the inertial frame: u along e_w = [cos psi_w, 0, -sin psi_w], v along
 // e_lat = [-sin psi_w, 0, -cos psi_w] = e_y x e_w, w along Yg.
 Eigen::Vector3d inertial(const State& s, const Wind& wind, double altitude, double airspeed);
+// The same with the scales and the mean wind direction e_w (MeanWind::direction) at hand.
+Eigen::Vector3d inertial(const State& s, const Scales& sc, const Eigen::Vector3d& e_w);
 
 }  // namespace quadmc::model::turbulence
