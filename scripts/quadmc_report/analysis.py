@@ -203,6 +203,29 @@ def e_rotor_check(res, sample, reference):
             "points": int(t.size), "skipped_turbulent": skipped}
 
 
+# A run whose motors sit at a voltage limit for more than this fraction of the flight can depend
+# on round-off (docs/metrics.md, last section): a 4e-16 change of the mass moved all 2030
+# factor-ablation runs above 1 % and none of the 2066 below, 6 of the 8 wind-sweep runs above and
+# none below; take-off alone gives about 0.8 %. Not sufficient: the 6 inertia-sweep runs at
+# 1.1 % did not move.
+SATURATION_SENSITIVE = 0.01
+
+
+def saturated_runs(res: "rio.Results") -> Optional[dict]:
+    """Flown runs (status ok) with saturation_fraction above SATURATION_SENSITIVE: how many, of
+    how many, their median fraction, and per variant (above, flown). None without the metric."""
+    sat = res.metrics.get("saturation_fraction")
+    if sat is None:
+        return None
+    ok = (res.status == 0) & np.isfinite(sat)
+    above = ok & (sat > SATURATION_SENSITIVE)
+    per_variant = {name: (int(above[res.variant_id == v].sum()), int(ok[res.variant_id == v].sum()))
+                   for v, name in enumerate(res.variant_names)}
+    return {"runs": int(above.sum()), "of": int(ok.sum()),
+            "median": float(np.median(sat[above])) if above.any() else float("nan"),
+            "per_variant": per_variant}
+
+
 def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = st.DEFAULT_SEED,
             level: float = st.DEFAULT_LEVEL) -> Analysis:
     notes: List[str] = []

@@ -71,6 +71,16 @@ def _findings(a) -> list:
             if best is not None:
                 items.append(f"{m} ({v}): most sensitive to {best['parameter']} "
                              f"(ST = {best['ST']:.2f}, S1 = {best['S1']:.2f}).")
+    sat = analysis.saturated_runs(a.res)
+    if sat and sat["runs"]:
+        mostly = [v for v, (above, flown) in sat["per_variant"].items()
+                  if flown and above > flown / 2]
+        where = f" (most runs of {', '.join(mostly)})" if mostly else ""
+        items.append(f"Motors at a voltage limit for more than "
+                     f"{100 * analysis.SATURATION_SENSITIVE:.0f} % of the flight in {sat['runs']} "
+                     f"of {sat['of']} runs{where}, for a median {100 * sat['median']:.0f} % of "
+                     "it. Flights that long at a limit can depend on round-off at the last bit "
+                     "(docs/metrics.md): read their intervals over samples, not single runs.")
     if a.wind_check is not None:
         items.append(f"Engine wind vs eq (18)-(19) recomputed in Python: max difference "
                      f"{a.wind_check['max_abs_diff']:.2g} m/s.")

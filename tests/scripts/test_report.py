@@ -270,3 +270,40 @@ def test_saltelli_design_repeated_over_grid_points(tmp_path):
     st2 = {r["grid"]: float(r["ST"]) for r in rows if r["parameter"] == "x2"}
     assert set(st2) == {"w=7", "w=0"}
     assert st2["w=7"] == pytest.approx(0.4424, abs=0.15) and abs(st2["w=0"]) < 1e-9
+
+
+def test_saturated_runs_are_counted_and_flagged(tmp_path):
+    """Runs above the round-off-sensitive saturation (docs/metrics.md) are counted per variant and
+    named in the key findings; a file without any gets no such line."""
+    from quadmc_report import analysis
+    from quadmc_report import io as rio
+
+    def metrics(level_with_wind):
+        def fn(sample, factors, params, rng):
+            out = synthetic.default_metrics(sample, factors, params, rng)
+            out["saturation_fraction"] = level_with_wind if factors["wind"] else 0.008
+            return out
+        return fn
+
+    path = synthetic.write(tmp_path / "sat.h5", n_samples=6, metric_fn=metrics(0.3),
+                           failures={(2, 15): (1, "diverged at t = 3 s")})
+    res = rio.load(path)
+    sat = analysis.saturated_runs(res)
+    wind_variants = [name for name, f in zip(res.variant_names, res.variant_factors())
+                     if f["wind"]]
+    assert len(wind_variants) == 8
+    assert sat["of"] == 16 * 6 - 1  # the failed run is not counted
+    assert sat["runs"] == 8 * 6 - 1
+    assert sat["median"] == pytest.approx(0.3)
+    for name, (above, flown) in sat["per_variant"].items():
+        assert above == (flown if name in wind_variants else 0), name
+    cli.run(path, str(tmp_path / "report"), n_boot=N_BOOT)
+    summary = (tmp_path / "report" / "summary.md").read_text()
+    assert ("Motors at a voltage limit for more than 1 % of the flight in 47 of 95 runs "
+            "(most runs of " + ", ".join(wind_variants) + "), for a median 30 % of it. Flights that "
+            "long at a limit can depend on round-off") in summary
+
+    quiet = synthetic.write(tmp_path / "quiet.h5", n_samples=6, metric_fn=metrics(0.009))
+    assert analysis.saturated_runs(rio.load(quiet))["runs"] == 0
+    cli.run(quiet, str(tmp_path / "quiet"), n_boot=N_BOOT)
+    assert "voltage limit" not in (tmp_path / "quiet" / "summary.md").read_text()
