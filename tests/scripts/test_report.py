@@ -300,8 +300,8 @@ def test_saturated_runs_are_counted_and_flagged(tmp_path):
     cli.run(path, str(tmp_path / "report"), n_boot=N_BOOT)
     summary = (tmp_path / "report" / "summary.md").read_text()
     assert ("Motors at a voltage limit for more than 1 % of the flight in 47 of 95 runs "
-            "(most runs of " + ", ".join(wind_variants) + "), for a median 30 % of it. Flights that "
-            "long at a limit can depend on round-off") in summary
+            "(most runs of " + ", ".join(wind_variants) + "), for a median 30 % of it. "
+            "Flights that long at a limit can depend on round-off") in summary
 
     quiet = synthetic.write(tmp_path / "quiet.h5", n_samples=6, metric_fn=metrics(0.009))
     assert analysis.saturated_runs(rio.load(quiet))["runs"] == 0
