@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadmc/model/wind.hpp"
+
 namespace quadmc::model::turbulence {
 namespace {
 
@@ -97,8 +99,7 @@ Eigen::Vector3d components(const State& s, const Scales& sc) {
 }
 
 Eigen::Vector3d inertial(const State& s, const Wind& wind, double altitude, double airspeed) {
-  const Eigen::Vector3d e_w{std::cos(wind.direction), 0.0, -std::sin(wind.direction)};
-  return inertial(s, scales(wind.turbulence, altitude, airspeed), e_w);
+  return inertial(s, scales(wind.turbulence, altitude, airspeed), wind_direction(wind));
 }
 
 Eigen::Vector3d inertial(const State& s, const Scales& sc, const Eigen::Vector3d& e_w) {

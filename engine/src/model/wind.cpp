@@ -21,7 +21,7 @@ MeanWind::MeanWind(const Wind& w)
       max_speed_(w.max_speed),
       profile_ref_altitude_(w.profile_ref_altitude),
       profile_exponent_(w.profile_exponent),
-      direction_(std::cos(w.direction), 0.0, -std::sin(w.direction)) {
+      direction_(wind_direction(w)) {
   steps_.reserve(w.gusts.size());
   for (const GustStep& g : w.gusts) {
     // V0: the speed of the chain so far at this step's start (the previous step may still be
@@ -63,7 +63,7 @@ double profile_factor(const Wind& w, double y) {
 }
 
 Eigen::Vector3d wind_direction(const Wind& w) {
-  return MeanWind(w).direction();
+  return {std::cos(w.direction), 0.0, -std::sin(w.direction)};
 }
 
 Eigen::Vector3d mean_wind(const Wind& w, double t, double y) {
