@@ -16,6 +16,15 @@ std::string sample_group_name(std::uint64_t sample) {
   return "sample_" + std::to_string(sample);
 }
 
+std::vector<std::string> column_names(const Signal& s) {
+  if (s.width == 3 && s.name == "euler") return {"roll", "pitch", "yaw"};
+  if (s.width == 3) return {"x", "y", "z"};
+  std::vector<std::string> out;
+  if (s.width > 1)
+    for (std::size_t c = 0; c < s.width; ++c) out.push_back(std::to_string(c + 1));
+  return out;
+}
+
 void write_trajectories(hid_t parent, std::uint64_t sample, std::span<const Trajectory> trajs,
                         const h5::Storage& storage) {
   h5::Handle g = h5::create_group(parent, sample_group_name(sample));
@@ -29,6 +38,7 @@ void write_trajectories(hid_t parent, std::uint64_t sample, std::span<const Traj
       h5::write_vector<double>(vg, s.name, s.data, storage, s.width);
       h5::Handle d = h5::open_dataset(vg, s.name);
       h5::set_attr(d, "units", s.units);
+      if (s.width > 1) h5::set_attr(d, "columns", column_names(s));
     }
   }
 }
@@ -62,17 +72,14 @@ std::vector<Trajectory> read_trajectories(hid_t parent, std::uint64_t sample) {
 void write_csv(const std::filesystem::path& file, const Trajectory& traj) {
   std::ofstream os(file);
   if (!os) throw std::runtime_error("cannot write " + file.string());
-  static const char* const axes3[] = {"x", "y", "z"};
   std::size_t rows = 0;
   bool first = true;
   for (const auto& s : traj.signals) {
     rows = std::max(rows, s.rows());
+    const auto cols = column_names(s);
     for (std::size_t c = 0; c < s.width; ++c) {
       os << (first ? "" : ",") << s.name;
-      if (s.width == 3)
-        os << "_" << axes3[c];
-      else if (s.width > 1)
-        os << "_" << (c + 1);
+      if (c < cols.size()) os << "_" << cols[c];
       os << "[" << s.units << "]";
       first = false;
     }

@@ -46,7 +46,8 @@ TrajectoryRecorder::TrajectoryRecorder(int decimation)
               {"motor_current", "A", 4, {}},
               {"motor_voltage", "V", 4, {}},
               {"wind_inertial", "m/s", 3, {}},
-              {"desired_velocity", "m/s", 3, {}}};
+              {"desired_velocity", "m/s", 3, {}},
+              {"velocity_inertial", "m/s", 3, {}}};
 }
 
 void TrajectoryRecorder::keep(const flight::StepSample& s) {
@@ -61,6 +62,7 @@ void TrajectoryRecorder::keep(const flight::StepSample& s) {
   put4(signals_[8], s.motor_voltage);
   put3(signals_[9], s.wind_inertial);
   put3(signals_[10], s.desired_velocity);
+  put3(signals_[11], s.velocity_inertial);  // beside desired_velocity: the same frame
 }
 
 void TrajectoryRecorder::on_start(const flight::StepSample& s) {

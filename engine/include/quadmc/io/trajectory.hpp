@@ -30,6 +30,11 @@ struct Trajectory {
 
 std::string sample_group_name(std::uint64_t sample);  // "sample_<K>"
 
+// Names of a signal's columns: roll, pitch, yaw for "euler"; x, y, z for other 3-column signals;
+// 1..4 (rotors) for 4 columns; empty for a single column. Stored as the `columns` attribute of
+// each trajectory dataset and used for the CSV header ("euler_roll[rad]").
+std::vector<std::string> column_names(const Signal& s);
+
 // Writes `parent/sample_<K>/<variant>/<signal>` for each trajectory; each variant group carries
 // its factor values as 0/1 attributes named after the toggles.
 void write_trajectories(hid_t parent, std::uint64_t sample, std::span<const Trajectory> trajs,
@@ -38,7 +43,7 @@ void write_trajectories(hid_t parent, std::uint64_t sample, std::span<const Traj
 // Reads back every variant of `parent/sample_<K>`.
 std::vector<Trajectory> read_trajectories(hid_t parent, std::uint64_t sample);
 
-// One row per step, columns "t,position_x,...": a plain CSV for spreadsheets.
+// One row per step, columns "t[s],position_x[m],...,euler_roll[rad],...": a plain CSV.
 void write_csv(const std::filesystem::path& file, const Trajectory& traj);
 
 }  // namespace quadmc::io

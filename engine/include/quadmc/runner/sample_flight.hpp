@@ -15,8 +15,8 @@
 namespace quadmc::runner {
 
 // Keeps t, position, velocity_body, euler, omega_body, rotor_speed, rotor_speed_cmd,
-// motor_current, motor_voltage, wind_inertial, desired_velocity every `decimation` steps (step 0
-// and the last step always).
+// motor_current, motor_voltage, wind_inertial, desired_velocity, velocity_inertial every
+// `decimation` steps (step 0 and the last step always).
 class TrajectoryRecorder final : public flight::Observer {
  public:
   explicit TrajectoryRecorder(int decimation);
