@@ -272,61 +272,91 @@ def check_format(attrs) -> int:
     return version
 
 
+def _open(path: str):
+    """h5py.File, or FormatError in one line when the file is not HDF5 at all."""
+    try:
+        return h5py.File(path, "r")
+    except OSError as exc:
+        raise FormatError(f"not a quadmc results file: not readable as HDF5 ({exc})") from None
+
+
 def load(path: str, with_trajectories: bool = True) -> Results:
-    with h5py.File(path, "r") as f:
+    """Read a results file; FormatError (one line) for anything that is not one."""
+    with _open(path) as f:
         check_format(f.attrs)
-        attrs = {k: (_text(v) if isinstance(v, (bytes, str, np.bytes_)) else
-                     np.asarray(v).item() if np.asarray(v).size == 1 else np.asarray(v))
-                 for k, v in f.attrs.items()}
         try:
-            study = json.loads(str(attrs.get("study_json", "{}")))
-        except json.JSONDecodeError as exc:
-            raise FormatError(f"root attribute study_json is not valid JSON: {exc}") from exc
-        runs = f["runs"]
-        run_id = np.asarray(runs["run_id"][()], dtype=np.int64)
-        n = run_id.size
-        status_ds = runs["status"]
-        status = np.asarray(status_ds[()]).astype(np.int64)
-        done = np.ones(n, dtype=bool)
-        if "done" in runs:  # a run never flown (interrupted file) is not a failure: drop it
-            done = np.asarray(runs["done"][()]).astype(bool)
-        done &= status != STATUS_NOT_RUN
-        sample_id = np.asarray(runs["sample_id"][()], dtype=np.int64)
-        variant_id = np.asarray(runs["variant_id"][()], dtype=np.int64)
-        wall = (np.asarray(runs["wall_time_s"][()], dtype=float) if "wall_time_s" in runs
-                else np.full(n, np.nan))
-        message = _strings(runs["message"]) if "message" in runs else [""] * n
-        variant_names, reference_name = _read_variants(runs, variant_id)
-        factors = {}
-        if "factors" in f:
-            for t, ds in f["factors"].items():
-                factors[t] = np.asarray(ds[()]).astype(np.int64)
-        params, pointers, describe = {}, {}, {}
-        if "params" in f:
-            for name, ds in f["params"].items():
-                params[name] = np.asarray(ds[()], dtype=float)
-                pointers[name] = _text(ds.attrs["pointer"]) if "pointer" in ds.attrs else ""
-                describe[name] = _text(ds.attrs["describe"]) if "describe" in ds.attrs else ""
-        metrics, units, definitions = {}, {}, {}
-        if "metrics" in f:
-            for name, ds in f["metrics"].items():
-                metrics[name] = np.asarray(ds[()], dtype=float)
-                units[name] = _text(ds.attrs["units"]) if "units" in ds.attrs else ""
-                if "definition" in ds.attrs:
-                    definitions[name] = _text(ds.attrs["definition"])
-        keep = np.flatnonzero(done)
-        res = Results(
-            path=str(path), attrs=attrs, study=study if isinstance(study, dict) else {},
-            run_id=run_id[keep], sample_id=sample_id[keep], variant_id=variant_id[keep],
-            status=status[keep], status_names=_status_names(status_ds),
-            wall_time_s=wall[keep], message=[message[i] for i in keep],
-            variant_names=variant_names,
-            factors={k: v[keep] for k, v in factors.items()},
-            params={k: v[keep] for k, v in params.items()}, param_pointers=pointers,
-            metrics={k: v[keep] for k, v in metrics.items()}, metric_units=units,
-            metric_definitions=definitions, param_describe=describe,
-            reference_name=reference_name)
-        res.attrs["runs_not_done"] = int(n - keep.size)
-        if with_trajectories:
-            _read_trajectories(f, res)
+            return _load(f, path, with_trajectories)
+        except KeyError as exc:
+            raise FormatError(f"quadmc results file without a required object: {exc}") from None
+
+
+def _in_file_order(f, group: str, values: dict) -> dict:
+    """Reorder by the group's `names` attribute (the study's order), when it has one."""
+    if group not in f or "names" not in f[group].attrs:
+        return values
+    order = [n for n in _strings_attr(f[group].attrs["names"]) if n in values]
+    return {n: values[n] for n in order + [n for n in values if n not in order]}
+
+
+def _strings_attr(raw) -> List[str]:
+    return [_text(v) for v in np.atleast_1d(raw)]
+
+
+def _load(f, path: str, with_trajectories: bool) -> Results:
+    attrs = {k: (_text(v) if isinstance(v, (bytes, str, np.bytes_)) else
+                 np.asarray(v).item() if np.asarray(v).size == 1 else np.asarray(v))
+             for k, v in f.attrs.items()}
+    try:
+        study = json.loads(str(attrs.get("study_json", "{}")))
+    except json.JSONDecodeError as exc:
+        raise FormatError(f"root attribute study_json is not valid JSON: {exc}") from exc
+    runs = f["runs"]
+    run_id = np.asarray(runs["run_id"][()], dtype=np.int64)
+    n = run_id.size
+    status_ds = runs["status"]
+    status = np.asarray(status_ds[()]).astype(np.int64)
+    done = np.ones(n, dtype=bool)
+    if "done" in runs:  # a run never flown (interrupted file) is not a failure: drop it
+        done = np.asarray(runs["done"][()]).astype(bool)
+    done &= status != STATUS_NOT_RUN
+    sample_id = np.asarray(runs["sample_id"][()], dtype=np.int64)
+    variant_id = np.asarray(runs["variant_id"][()], dtype=np.int64)
+    wall = (np.asarray(runs["wall_time_s"][()], dtype=float) if "wall_time_s" in runs
+            else np.full(n, np.nan))
+    message = _strings(runs["message"]) if "message" in runs else [""] * n
+    variant_names, reference_name = _read_variants(runs, variant_id)
+    factors = {}
+    if "factors" in f:
+        for t, ds in f["factors"].items():
+            factors[t] = np.asarray(ds[()]).astype(np.int64)
+    params, pointers, describe = {}, {}, {}
+    if "params" in f:
+        for name, ds in f["params"].items():
+            params[name] = np.asarray(ds[()], dtype=float)
+            pointers[name] = _text(ds.attrs["pointer"]) if "pointer" in ds.attrs else ""
+            describe[name] = _text(ds.attrs["describe"]) if "describe" in ds.attrs else ""
+    metrics, units, definitions = {}, {}, {}
+    if "metrics" in f:
+        for name, ds in f["metrics"].items():
+            metrics[name] = np.asarray(ds[()], dtype=float)
+            units[name] = _text(ds.attrs["units"]) if "units" in ds.attrs else ""
+            if "definition" in ds.attrs:
+                definitions[name] = _text(ds.attrs["definition"])
+    metrics = _in_file_order(f, "metrics", metrics)
+    params = _in_file_order(f, "params", params)
+    keep = np.flatnonzero(done)
+    res = Results(
+        path=str(path), attrs=attrs, study=study if isinstance(study, dict) else {},
+        run_id=run_id[keep], sample_id=sample_id[keep], variant_id=variant_id[keep],
+        status=status[keep], status_names=_status_names(status_ds),
+        wall_time_s=wall[keep], message=[message[i] for i in keep],
+        variant_names=variant_names,
+        factors={k: v[keep] for k, v in factors.items()},
+        params={k: v[keep] for k, v in params.items()}, param_pointers=pointers,
+        metrics={k: v[keep] for k, v in metrics.items()}, metric_units=units,
+        metric_definitions=definitions, param_describe=describe,
+        reference_name=reference_name)
+    res.attrs["runs_not_done"] = int(n - keep.size)
+    if with_trajectories:
+        _read_trajectories(f, res)
     return res

@@ -128,6 +128,15 @@ def test_cli_refuses_unknown_format_version(tmp_path):
     assert not (tmp_path / "out" / "report.html").exists()
 
 
+def test_cli_refuses_a_file_that_is_not_hdf5_in_one_line(tmp_path):
+    path = tmp_path / "study.json"
+    path.write_text('{"name": "not results"}\n')
+    r = run_cli(path, "-o", tmp_path / "out")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert r.stderr.count("\n") == 1 and "not a quadmc results file" in r.stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_cli_says_what_is_missing_without_numpy(tmp_path):
     fake = tmp_path / "bin"
     fake.mkdir()
