@@ -4,12 +4,14 @@ tables, figures and HTML render (so a notebook can use it too)."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
 from . import io as rio
 from . import paper
+from . import parameters
+from . import probability
 from . import statistics as st
 from . import wind
 
@@ -34,6 +36,11 @@ class Analysis:
     trajectory_sample: Optional[int]
     settings: dict
     notes: List[str] = field(default_factory=list)
+    modulations: List["parameters.Modulation"] = field(default_factory=list)
+    grid_cells: List["parameters.GridCell"] = field(default_factory=list)
+    param_infos: List["parameters.ParamInfo"] = field(default_factory=list)
+    probabilities: List["probability.ProbabilityRow"] = field(default_factory=list)
+    thresholds: List["probability.Threshold"] = field(default_factory=list)
 
 
 def _per_sample_params(res: "rio.Results"):
@@ -203,31 +210,15 @@ def e_rotor_check(res, sample, reference):
             "points": int(t.size), "skipped_turbulent": skipped}
 
 
-# A run whose motors sit at a voltage limit for more than this fraction of the flight can depend
-# on round-off (docs/metrics.md, last section): a 4e-16 change of the mass moved all 2030
-# factor-ablation runs above 1 % and none of the 2066 below, 6 of the 8 wind-sweep runs above and
-# none below; take-off alone gives about 0.8 %. Not sufficient: the 6 inertia-sweep runs at
-# 1.1 % did not move.
-SATURATION_SENSITIVE = 0.01
-
-
-def saturated_runs(res: "rio.Results") -> Optional[dict]:
-    """Flown runs (status ok) with saturation_fraction above SATURATION_SENSITIVE: how many, of
-    how many, their median fraction, and per variant (above, flown). None without the metric."""
-    sat = res.metrics.get("saturation_fraction")
-    if sat is None:
-        return None
-    ok = (res.status == 0) & np.isfinite(sat)
-    above = ok & (sat > SATURATION_SENSITIVE)
-    per_variant = {name: (int(above[res.variant_id == v].sum()), int(ok[res.variant_id == v].sum()))
-                   for v, name in enumerate(res.variant_names)}
-    return {"runs": int(above.sum()), "of": int(ok.sum()),
-            "median": float(np.median(sat[above])) if above.any() else float("nan"),
-            "per_variant": per_variant}
+# Metrics whose effects the report plots against the parameters (the rest are in the CSV files).
+HEADLINE_METRICS = ("rms_velocity_error", "final_position_error", "max_tilt_deg", "energy_J",
+                    "int_sq_position_dev", "e_rotor1", "command_chatter",
+                    "saturated_update_fraction")
 
 
 def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = st.DEFAULT_SEED,
-            level: float = st.DEFAULT_LEVEL) -> Analysis:
+            level: float = st.DEFAULT_LEVEL,
+            thresholds: Sequence["probability.Threshold"] = ()) -> Analysis:
     notes: List[str] = []
     pairing = st.pair_by_sample(res)
     design = st.design_of(res.variant_factors())
@@ -257,7 +248,12 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
         if sample is not None else None
     check = _wind_check(res, sample_spec, sample)
     settings = {"bootstrap": n_boot, "seed": seed, "level": level}
-    return Analysis(res, pairing, design, reference, effects, shares, used, method, sens,
-                    paper.table1(res, pairing, n_boot, seed),
-                    paper.inertia_comparison(res, pairing), spec, sample_spec, check,
-                    e_rotor_check(res, sample, reference), sample, settings, notes)
+    a = Analysis(res, pairing, design, reference, effects, shares, used, method, sens,
+                 paper.table1(res, pairing, n_boot, seed),
+                 paper.inertia_comparison(res, pairing), spec, sample_spec, check,
+                 e_rotor_check(res, sample, reference), sample, settings, notes)
+    a.modulations, a.grid_cells, a.param_infos = parameters.analyse(
+        a, [m for m in res.metrics if m in HEADLINE_METRICS], level)
+    a.thresholds = list(thresholds)
+    a.probabilities = probability.by_variant(res, a.thresholds, level)
+    return a
