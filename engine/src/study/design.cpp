@@ -30,7 +30,11 @@ std::shared_ptr<const random::Sobol> make_sobol(unsigned dims, std::uint64_t see
 
 Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed,
                bool scramble)
-    : kind_(kind), samples_(samples), dims_(dimensions), seed_(seed) {
+    : kind_(kind),
+      samples_(samples),
+      dims_(dimensions),
+      seed_(seed),
+      first_point_(scramble ? 0 : 1) {
   if (dimensions > max_dimensions(kind))
     throw std::invalid_argument("design supports at most " + std::to_string(max_dimensions(kind)) +
                                 " random parameters");
@@ -93,7 +97,7 @@ void Design::point(std::uint64_t row, std::span<double> u) const {
     case DesignKind::sobol: {
       const auto& sob = *static_cast<const random::Sobol*>(state_.get());
       for (std::size_t j = 0; j < dims_; ++j)
-        u[j] = sob.coordinate(row + 1, static_cast<unsigned>(j));
+        u[j] = sob.coordinate(row + first_point_, static_cast<unsigned>(j));
       break;
     }
     case DesignKind::saltelli: {
@@ -102,7 +106,7 @@ void Design::point(std::uint64_t row, std::span<double> u) const {
       for (std::size_t j = 0; j < dims_; ++j) {
         // Column j comes from B in the B row and in AB^(j+1), from A otherwise.
         const bool from_b = (m == dims_ + 1) || (m == j + 1);
-        u[j] = sob.coordinate(i + 1, static_cast<unsigned>(from_b ? dims_ + j : j));
+        u[j] = sob.coordinate(i + first_point_, static_cast<unsigned>(from_b ? dims_ + j : j));
       }
       break;
     }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <vector>
 
@@ -96,6 +97,50 @@ TEST(Design, ScrambledSaltelliKeepsTheStructure) {
   for (std::size_t m = 1; m <= k; ++m) {
     d.point(m, ab);
     for (std::size_t j = 0; j < k; ++j) EXPECT_EQ(ab[j], j == m - 1 ? b[j] : a[j]);
+  }
+}
+
+// Scrambled Sobol rows keep the net property: the first 2^m rows put exactly one point in each
+// 2^-m stratum of every dimension, for every m up to the block size. (Dropping scrambled point 0,
+// as the unscrambled design drops the origin, leaves one stratum empty and another doubled:
+// Owen 2021.) Saltelli's A and B columns are the same scrambled sequence.
+TEST(Design, ScrambledSobolRowsFillEveryStratumOnce) {
+  const std::size_t k = 6;
+  const std::uint64_t n = 512;
+  for (std::uint64_t seed : {1u, 7u, 12345u}) {
+    const Design sob(DesignKind::sobol, n, k, seed, true);
+    const Design sal(DesignKind::saltelli, n, k, seed, true);
+    std::vector<double> u(k), a(k), b(k);
+    for (std::uint64_t m = 1; m <= n; m *= 2) {
+      // hits[d][s]: rows among the first m in stratum s of dimension d (d >= k: Saltelli's B).
+      std::vector<std::vector<int>> hits(3 * k, std::vector<int>(m, 0));
+      for (std::uint64_t r = 0; r < m; ++r) {
+        sob.point(r, u);
+        sal.point(r * (k + 2), a);
+        sal.point(r * (k + 2) + k + 1, b);
+        for (std::size_t j = 0; j < k; ++j) {
+          ++hits[j][static_cast<std::size_t>(u[j] * static_cast<double>(m))];
+          ++hits[k + j][static_cast<std::size_t>(a[j] * static_cast<double>(m))];
+          ++hits[2 * k + j][static_cast<std::size_t>(b[j] * static_cast<double>(m))];
+        }
+      }
+      for (std::size_t d = 0; d < 3 * k; ++d)
+        EXPECT_TRUE(std::all_of(hits[d].begin(), hits[d].end(), [](int h) { return h == 1; }))
+            << "seed " << seed << ", first " << m << " rows, column " << d;
+    }
+  }
+}
+
+// The unscrambled design still skips the origin (row 0 is Sobol point 1), so existing
+// unscrambled studies keep their samples.
+TEST(Design, UnscrambledSobolSkipsTheOrigin) {
+  const Design d(DesignKind::sobol, 4, 2, 0);
+  const random::Sobol s(2);
+  std::vector<double> u(2);
+  for (std::uint64_t r = 0; r < 4; ++r) {
+    d.point(r, u);
+    EXPECT_EQ(u[0], s.coordinate(r + 1, 0));
+    EXPECT_EQ(u[1], s.coordinate(r + 1, 1));
   }
 }
 

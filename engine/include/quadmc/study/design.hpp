@@ -27,11 +27,15 @@ struct SamplingSpec {
 //             from Stream(seed, j, lhs_permutation), U[r][j] from Stream(seed, r, lhs_jitter):
 //             each of the n strata of every dimension holds exactly one row.
 //   sobol:    row r is Sobol point r + 1 (the origin is skipped), Joe-Kuo directions; scrambled
-//             (random::Sobol's matrix scrambling + digital shift, keyed by the seed) if asked.
+//             (random::Sobol's matrix scrambling + digital shift, keyed by the seed) if asked, and
+//             then row r is point r: a scrambled point 0 is not the origin, and dropping it would
+//             break the balance of every block of 2^m rows (Owen 2021, "On dropping the first
+//             Sobol' point").
 //   saltelli: N base samples, rows = N (k + 2); row i (k + 2) + m is, for base sample i,
 //             m = 0: A_i; m = 1..k: AB^(m)_i (A_i with column m-1 taken from B_i); m = k + 1: B_i.
 //             A_i and B_i are the first and last k coordinates of the 2k-dimensional Sobol point
-//             i + 1 (Saltelli 2010; the SALib order without second-order rows).
+//             i + 1 (point i when scrambled; Saltelli 2010; the SALib order without second-order
+//             rows).
 class Design {
  public:
   Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed,
@@ -53,6 +57,7 @@ class Design {
   std::uint64_t samples_;
   std::size_t dims_;
   std::uint64_t seed_;
+  std::uint64_t first_point_;  // Sobol index of row 0: 1 (skip the origin), 0 when scrambled
   std::shared_ptr<const void> state_;  // lhs permutations or Sobol directions, shared by copies
 };
 
