@@ -1,0 +1,107 @@
+// The /sampling and /outputs sections of a study file (read.hpp).
+#include <algorithm>
+#include <iterator>
+
+#include "read.hpp"
+
+namespace quadmc::study::detail {
+
+std::optional<std::uint64_t> checked_mul(std::uint64_t a, std::uint64_t b) {
+  std::uint64_t r = 0;
+  if (__builtin_mul_overflow(a, b, &r)) return std::nullopt;
+  return r;
+}
+
+void read_sampling(Ctx& c, const json& j, SamplingSpec& out) {
+  if (!j.is_object()) {
+    c.expected("/sampling", j, "an object {design, samples, allow_large}");
+  } else {
+    c.keys(j, "/sampling", {"design", "samples", "allow_large", "scramble"});
+    if (auto d = j.find("design"); d != j.end()) {
+      const auto* pos = d->is_string() ? std::find(std::begin(kDesignNames), std::end(kDesignNames),
+                                                   d->get<std::string>())
+                                       : std::end(kDesignNames);
+      if (pos == std::end(kDesignNames))
+        c.expected("/sampling/design", *d, "one of \"random\", \"lhs\", \"sobol\", \"saltelli\"");
+      else
+        out.design = static_cast<DesignKind>(pos - std::begin(kDesignNames));
+    }
+    if (auto n = j.find("samples"); n != j.end()) {
+      if (!n->is_number_integer() || n->get<std::int64_t>() < 1)
+        c.expected("/sampling/samples", *n, "an integer >= 1");
+      else
+        out.samples = n->get<std::uint64_t>();
+    }
+    if (auto a = j.find("scramble"); a != j.end()) {
+      if (!a->is_boolean())
+        c.expected("/sampling/scramble", *a, "true or false");
+      else
+        out.scramble = a->get<bool>();
+    }
+    if (auto a = j.find("allow_large"); a != j.end()) {
+      if (!a->is_boolean())
+        c.expected("/sampling/allow_large", *a, "true or false");
+      else
+        out.allow_large = a->get<bool>();
+    }
+  }
+}
+
+void read_outputs(Ctx& c, const json& j, OutputsSpec& out,
+                  std::optional<std::uint64_t> sample_count) {
+  if (!j.is_object()) {
+    c.expected("/outputs", j, "an object");
+  } else {
+    c.keys(j, "/outputs",
+           {"metrics", "trajectory_samples", "trajectory_decimation", "run_time_limit_s"});
+    if (auto m = j.find("metrics"); m != j.end()) {
+      if (!m->is_array())
+        c.expected("/outputs/metrics", *m, "an array of metric names");
+      else
+        for (std::size_t i = 0; i < m->size(); ++i) {
+          const auto& e = (*m)[i];
+          if (!e.is_string() || e.get<std::string>().empty())
+            c.expected("/outputs/metrics/" + std::to_string(i), e, "a metric name");
+          else if (std::find(out.metrics.begin(), out.metrics.end(), e.get<std::string>()) !=
+                   out.metrics.end())
+            c.expected("/outputs/metrics/" + std::to_string(i), e, "each metric once");
+          else
+            out.metrics.push_back(e.get<std::string>());
+        }
+    }
+    if (auto t = j.find("trajectory_samples"); t != j.end()) {
+      if (!t->is_array())
+        c.expected("/outputs/trajectory_samples", *t, "an array of sample indices");
+      else
+        for (std::size_t i = 0; i < t->size(); ++i) {
+          const auto& e = (*t)[i];
+          const std::string p = "/outputs/trajectory_samples/" + std::to_string(i);
+          if (!e.is_number_integer() || e.get<std::int64_t>() < 0)
+            c.expected(p, e, "a sample index >= 0");
+          else if (sample_count && e.get<std::uint64_t>() >= *sample_count)
+            c.expected(p, e,
+                       "a sample index below the sample count " + std::to_string(*sample_count));
+          else
+            out.trajectory_samples.push_back(e.get<std::uint64_t>());
+        }
+      std::sort(out.trajectory_samples.begin(), out.trajectory_samples.end());
+      out.trajectory_samples.erase(
+          std::unique(out.trajectory_samples.begin(), out.trajectory_samples.end()),
+          out.trajectory_samples.end());
+    }
+    if (auto d = j.find("trajectory_decimation"); d != j.end()) {
+      if (!d->is_number_integer() || d->get<std::int64_t>() < 1 || d->get<std::int64_t>() > 1000000)
+        c.expected("/outputs/trajectory_decimation", *d, "an integer >= 1");
+      else
+        out.trajectory_decimation = d->get<int>();
+    }
+    if (auto l = j.find("run_time_limit_s"); l != j.end()) {
+      if (!l->is_number() || !(l->get<double>() > 0.0))
+        c.expected("/outputs/run_time_limit_s", *l, "a number of seconds > 0");
+      else
+        out.run_time_limit_s = l->get<double>();
+    }
+  }
+}
+
+}  // namespace quadmc::study::detail
