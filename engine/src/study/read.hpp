@@ -43,6 +43,13 @@ struct Ctx {
 // a * b, or nothing when it does not fit in 64 bits (counts derived from the input are checked).
 std::optional<std::uint64_t> checked_mul(std::uint64_t a, std::uint64_t b);
 
+// Longest parameter or variant name, in bytes: the results file stores variant names in 64-byte
+// fields (NUL-terminated) and uses both as HDF5 link names.
+inline constexpr std::size_t kMaxNameBytes = 63;
+// Why `name` cannot name a parameter or variant (HDF5 link names: no '/', not "." or "..", no
+// control characters, at most kMaxNameBytes), or empty if it can.
+std::string name_problem(const std::string& name);
+
 // One entry of /parameters (at pointer p); appended to `out` only if it read cleanly.
 void read_parameter(Ctx& c, const json& j, const std::string& p, const json& base_json,
                     std::vector<ParameterSpec>& out);

@@ -91,12 +91,23 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
     }
   }
   if (auto it = j.find("name"); it != j.end()) {
-    if (!it->is_string() || it->get<std::string>().empty())
+    if (!it->is_string() || it->get<std::string>().empty()) {
       c.expected(p + "/name", *it, "a non-empty string");
-    else
+      ok = false;
+    } else if (const auto why = name_problem(it->get<std::string>()); !why.empty()) {
+      c.expected(p + "/name", *it, why);
+      ok = false;
+    } else {
       s.name = it->get<std::string>();
+    }
   } else {
     s.name = default_name(s.pointer);
+    if (const auto why = name_problem(s.name); ok && !why.empty()) {
+      c.add(p + "/name", "missing, and the default name \"" + s.name +
+                             "\" made from the pointer is not usable: expected " + why +
+                             "; give the parameter a \"name\"");
+      ok = false;
+    }
   }
   int kinds = 0;
   for (int k = 0; k < 6; ++k)

@@ -6,10 +6,27 @@
 
 namespace quadmc::study::detail {
 
+namespace {
+// The runner's clock counts nanoseconds in 64 bits (up to 9.2e9 s): stay well inside it.
+constexpr double kMaxRunTimeLimit = 1e9;
+}  // namespace
+
 std::optional<std::uint64_t> checked_mul(std::uint64_t a, std::uint64_t b) {
   std::uint64_t r = 0;
   if (__builtin_mul_overflow(a, b, &r)) return std::nullopt;
   return r;
+}
+
+std::string name_problem(const std::string& name) {
+  if (name.empty()) return "a non-empty name";
+  if (name.size() > kMaxNameBytes)
+    return "a name of at most " + std::to_string(kMaxNameBytes) + " bytes (it has " +
+           std::to_string(name.size()) + ")";
+  if (name == "." || name == "..") return "a name other than \".\" and \"..\"";
+  for (unsigned char ch : name)
+    if (ch == '/' || ch < 0x20 || ch == 0x7f)
+      return "a name without '/' or control characters (it names an HDF5 dataset or group)";
+  return "";
 }
 
 void read_sampling(Ctx& c, const json& j, SamplingSpec& out) {
@@ -98,6 +115,9 @@ void read_outputs(Ctx& c, const json& j, OutputsSpec& out,
     if (auto l = j.find("run_time_limit_s"); l != j.end()) {
       if (!l->is_number() || !(l->get<double>() > 0.0))
         c.expected("/outputs/run_time_limit_s", *l, "a number of seconds > 0");
+      else if (l->get<double>() > kMaxRunTimeLimit)
+        c.expected("/outputs/run_time_limit_s", *l,
+                   "at most 1e9 s (about 31 years; the runner counts it in nanoseconds)");
       else
         out.run_time_limit_s = l->get<double>();
     }

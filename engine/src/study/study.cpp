@@ -40,7 +40,9 @@ std::size_t Study::variant_index(const std::string& n) const {
   throw std::out_of_range("no variant named \"" + n + "\" in study " + name);
 }
 
-Study parse_study(const json& j, const ParseOptions& options) {
+namespace {
+
+Study parse(const json& j, const ParseOptions& options) {
   std::vector<Issue> issues;
   Ctx c{issues};
   Study s;
@@ -76,10 +78,12 @@ Study parse_study(const json& j, const ParseOptions& options) {
     s.base = config::read_flight_config(*it, issues, "/base");
     base_ok = issues.size() == before;
   }
+  // The base's own physical issues (unprefixed), reported once under /base; a parameter value is
+  // then blamed only for the issues it adds, so both come in the same pass.
+  std::vector<Issue> base_issues;
   if (base_ok) {
-    const auto before = issues.size();
-    config::check(s.base, issues, "/base");
-    base_ok = issues.size() == before;
+    config::check(s.base, base_issues);
+    for (const auto& i : base_issues) c.add("/base" + i.pointer, i.message);
   }
   s.base_json = config::to_json(s.base);
 
@@ -109,17 +113,20 @@ Study parse_study(const json& j, const ParseOptions& options) {
         }
         (s.parameters[a].is_grid() ? s.grid_parameters : s.random_parameters).push_back(a);
         // Every value the parameter can take must give a valid config (one parameter at a time).
-        if (!base_ok) continue;
+        if (!base_ok) continue;  // the base did not read: nothing to patch
         for (const auto& [value, where] : extremes(s.parameters[a], p)) {
           json patched = s.base_json;
           patched[json::json_pointer(s.parameters[a].pointer)] = value;
           std::vector<Issue> local;
           const FlightConfig cfg = config::read_flight_config(patched, local);
           if (local.empty()) config::check(cfg, local);
-          if (!local.empty()) {
+          const auto added = std::find_if(local.begin(), local.end(), [&](const Issue& i) {
+            return std::find(base_issues.begin(), base_issues.end(), i) == base_issues.end();
+          });
+          if (added != local.end()) {
             c.add(where, "can take " + config::brief(value) + " at " + s.parameters[a].pointer +
-                             ", which makes the config invalid (" + local.front().pointer + ": " +
-                             local.front().message + ")");
+                             ", which makes the config invalid (" + added->pointer + ": " +
+                             added->message + ")");
             break;
           }
         }
@@ -164,23 +171,45 @@ Study parse_study(const json& j, const ParseOptions& options) {
     s.variants.push_back({"simplified", {}});
   }
 
+  // Counts, checked: grid points x design rows x variants must fit in 64 bits.
+  std::optional<std::uint64_t> samples, runs;
+  if (s.design) {
+    std::optional<std::uint64_t> grid = 1;
+    for (auto i : s.grid_parameters)
+      if (grid) grid = detail::checked_mul(*grid, s.parameters[i].values.size());
+    if (grid) samples = detail::checked_mul(*grid, s.design->rows());
+    if (samples) runs = detail::checked_mul(*samples, s.variants.size());
+    if (!grid) {
+      std::string sizes;
+      for (auto i : s.grid_parameters)
+        sizes += (sizes.empty() ? "" : " x ") + std::to_string(s.parameters[i].values.size());
+      c.add("/parameters", "found grid sizes " + sizes +
+                               ", whose product does not fit in a 64-bit count; expected fewer "
+                               "grid values");
+    } else if (!runs) {
+      c.add("/sampling/samples",
+            "found " + std::to_string(*grid) + " grid point(s) x " +
+                std::to_string(s.design->rows()) + " design row(s) x " +
+                std::to_string(s.variants.size()) +
+                " variant(s), more runs than a 64-bit count holds; expected fewer samples or "
+                "grid values");
+    }
+  }
+
   // Outputs.
-  if (auto it = j.find("outputs"); it != j.end())
-    detail::read_outputs(c, *it, s.outputs,
-                         s.design ? std::optional(s.sample_count()) : std::nullopt);
+  if (auto it = j.find("outputs"); it != j.end()) detail::read_outputs(c, *it, s.outputs, samples);
 
   // Size limit.
-  if (s.design) {
-    const std::uint64_t runs = mul_sat(s.sample_count(), s.variants.size());
-    if (runs > options.max_runs && !s.sampling.allow_large && !options.allow_large)
+  if (runs) {
+    if (*runs > options.max_runs && !s.sampling.allow_large && !options.allow_large)
       c.add("/sampling/samples",
-            "found " + std::to_string(runs) + " runs (" + std::to_string(s.sample_count()) +
+            "found " + std::to_string(*runs) + " runs (" + std::to_string(*samples) +
                 " samples x " + std::to_string(s.variants.size()) +
                 " variants), expected at most " + std::to_string(options.max_runs) +
                 "; set /sampling/allow_large to true or pass --allow-large");
     // Accepted above the default limit (by flag or a raised limit): the canonical form records
     // that, so a rerun from it is accepted with default options.
-    if (runs > ParseOptions{}.max_runs) s.sampling.allow_large = true;
+    if (*runs > ParseOptions{}.max_runs) s.sampling.allow_large = true;
   }
 
   if (!issues.empty()) throw ValidationError(std::move(issues));
@@ -213,4 +242,20 @@ Study parse_study(const json& j, const ParseOptions& options) {
   if (s.sampling.scramble) s.canonical["sampling"]["scramble"] = true;
   return s;
 }
+}  // namespace
+
+Study parse_study(const json& j, const ParseOptions& options) {
+  try {
+    return parse(j, options);
+  } catch (const ValidationError&) {
+    throw;
+  } catch (const std::exception& e) {
+    // A reader bug must still name the file's problem as a study error, never escape bare.
+    throw ValidationError(
+        {{"", std::string("could not be read as a study (") + e.what() +
+                  "); check it against schemas/study.schema.json, and please report this "
+                  "message: the validator should have named the key"}});
+  }
+}
+
 }  // namespace quadmc::study

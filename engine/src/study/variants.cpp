@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "read.hpp"
+
 namespace quadmc::study {
 
 using nlohmann::json;
@@ -113,6 +115,9 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
       }
       for (const auto& [name, factors] : value.items()) {
         const auto before = issues.size();
+        if (const auto why = detail::name_problem(name); !why.empty())
+          issues.push_back({p + "/" + config::escape_pointer_token(name),
+                            "found variant name \"" + name + "\", expected " + why});
         Factors f =
             config::read_factors(factors, issues, p + "/" + config::escape_pointer_token(name));
         if (issues.size() > before) continue;  // unreadable: no duplicate check, no variant

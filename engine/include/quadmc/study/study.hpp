@@ -53,6 +53,7 @@ struct Study {
 
   std::uint64_t grid_points() const;  // product of grid sizes (1 without grid parameters)
   std::uint64_t design_rows() const;  // rows of the design per grid point
+  // parse_study guarantees these fit in 64 bits (checked arithmetic, an error otherwise).
   std::uint64_t sample_count() const { return grid_points() * design_rows(); }
   std::uint64_t run_count() const { return sample_count() * variants.size(); }
   std::size_t variant_index(const std::string& name) const;  // throws std::out_of_range
