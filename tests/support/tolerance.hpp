@@ -95,6 +95,17 @@ inline constexpr double kRk4SlowStateStepError = 1e-6;
 // 5 sigma of u. Measured 0.975 (u), 0.971 (w).
 inline constexpr double kDrydenVarianceVarying = 0.18;
 
+// Turbulence recorded in a 1980 s hover (tests/engine/flight/turbulence_flight_test.cpp,
+// tau_u = 0.39 s, tau_w = 0.053 s): the sample sigma has relative sd sqrt(2 tau / T) / 2 = 1 %
+// (u, v; w: 0.4 %), the sample (auto)correlations an absolute sd ~1.5 sqrt(tau / T) = 2 % (w: 0.8
+// %), the Welch bands (12 bins x 158 segments, u and v pooled; w: 1164 segments) a relative sd of
+// ~2.3 % (w: 1.2 %, Hann-correlated bins). Each bound is 5 sd of u's (w's tolerances are half).
+// An x2 on the velocity is a 100 % sigma error; a tau off by 2 moves the bands by 30-100 %.
+inline constexpr double kDrydenFlightSigma = 0.05;
+inline constexpr double kDrydenFlightCorrelation = 0.1;
+inline constexpr double kDrydenFlightSpectrumUV = 0.12;
+inline constexpr double kDrydenFlightSpectrumW = 0.06;
+
 // --- control (engine/src/control) -----------------------------------------------------------
 // Pole placement: eigenvalues of a 2x2/3x3 closed-loop matrix with O(10) entries, computed by
 // Eigen's QR iteration; relative accuracy ~1e-13, 1e-9 leaves room for distinct-but-close poles.
