@@ -21,6 +21,13 @@ inline double tol(double base) {
   return base * tol_scale();
 }
 
+// A tolerance QUADMC_TOL_SCALE may tighten but never loosen: regression (golden) checks, where a
+// looser bound would let a changed result through unseen.
+inline double tol_strict(double base) {
+  const double s = tol_scale();
+  return base * (s > 0.0 && s < 1.0 ? s : 1.0);
+}
+
 namespace tolerance {
 
 // --- round-off ------------------------------------------------------------------------------
