@@ -10,6 +10,8 @@ option(QUADMC_WERROR "Treat warnings as errors on project targets" ON)
 # The right-hand side spans several modules; inlining across them is measured in
 # docs/performance.md.
 option(QUADMC_LTO "Link-time optimisation in Release and RelWithDebInfo builds" ON)
+# libFuzzer target for the study parser (tests/fuzz, scripts/fuzz): clang only, its own build tree.
+option(QUADMC_FUZZ "Build the coverage-guided fuzz target (clang, -fsanitize=fuzzer,address,undefined)" OFF)
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -19,7 +21,7 @@ endif()
 # Link-time optimisation for Release and RelWithDebInfo, not for the sanitizer build. It only
 # inlines across translation units: with -ffp-contract=off it changes no computed value
 # (checked: every metric of the studies/ files came out the same bit for bit).
-if(QUADMC_LTO AND NOT QUADMC_SANITIZE)
+if(QUADMC_LTO AND NOT QUADMC_SANITIZE AND NOT QUADMC_FUZZ)
   include(CheckIPOSupported)
   check_ipo_supported(RESULT quadmc_ipo_ok OUTPUT quadmc_ipo_why LANGUAGES CXX)
   if(quadmc_ipo_ok)
@@ -61,7 +63,20 @@ if(QUADMC_SANITIZE)
   target_link_options(quadmc_options INTERFACE -fsanitize=address,undefined)
 endif()
 
+if(QUADMC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "QUADMC_FUZZ needs clang (cmake --preset fuzz; scripts/fuzz)")
+  endif()
+  # Coverage instrumentation and sanitizers on every project target; fuzz_study links libFuzzer.
+  target_compile_options(quadmc_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(quadmc_options INTERFACE -fsanitize=address,undefined)
+endif()
+
 add_subdirectory(engine)
+if(QUADMC_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(QUADMC_BUILD_TESTS)
   enable_testing()
