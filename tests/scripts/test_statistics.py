@@ -245,16 +245,41 @@ def test_sobol_first_order_is_stable_under_a_large_offset():
     assert np.allclose(out["ST"], st_, atol=SOBOL_TOL), out["ST"]
 
 
-def test_bootstrap_interval_covers_the_true_mean_about_95_percent_of_the_time():
-    """400 synthetic studies of 30 samples each (skewed effects, exponential): the percentile
-    interval should cover the true mean in about 95 % of them. Bound [0.88, 0.99]: the binomial
-    sd at 400 trials is 1.1 %, and the percentile bootstrap undercovers slightly at n = 30 for a
-    skewed law (a known small-sample bias of about 1-3 %)."""
+def test_bootstrap_interval_has_the_nominal_width_and_coverage():
+    """1000 synthetic studies of 30 samples each (skewed effects, exponential): the 95 % percentile
+    interval must be as wide as the normal-theory interval of the same sample (2 z_0.975 s /
+    sqrt(n), plug-in s), and cover the true mean in about 95 % of them, both bounded on both sides.
+    Measured: width ratio 0.988 (its sd over 1000 trials 0.0013; the skewed law makes it < 1),
+    coverage 0.920 (binomial sd 0.0086; the percentile bootstrap undercovers by 2-4 % at n = 30
+    for this law). Width band [0.95, 1.03]: an interval at alpha / 10 (99.5 %) has ratio ~1.4, the
+    replicates' min..max ~1.6, a 90 % one 0.84. Coverage band [0.895, 0.965] (-3 sd, +5 sd): the
+    alpha / 10 and min..max intervals cover 0.98-1.0."""
+    from scipy.stats import norm
     rng = np.random.Generator(np.random.PCG64(77))
-    hits = 0
-    trials = 400
+    trials, n = 1000, 30
+    hits, ratios = 0, []
+    z = norm.ppf(0.975)
     for i in range(trials):
-        x = rng.exponential(1.0, size=30)
-        _, lo, hi, _ = st.mean_with_ci(x, n_boot=500, seed=i)
+        x = rng.exponential(1.0, size=n)
+        mean, lo, hi, _ = st.mean_with_ci(x, n_boot=500, seed=i)
+        assert lo[0] <= mean[0] <= hi[0]
         hits += int(lo[0] <= 1.0 <= hi[0])
-    assert 0.88 <= hits / trials <= 0.99, hits / trials
+        ratios.append((hi[0] - lo[0]) / (2 * z * x.std() / np.sqrt(n)))
+    assert 0.95 <= np.mean(ratios) <= 1.03, np.mean(ratios)
+    assert 0.895 <= hits / trials <= 0.965, hits / trials
+
+
+def test_bootstrap_interval_of_normal_data_is_the_textbook_interval():
+    """For normal data the percentile interval of the mean tends to mean +- z s / sqrt(n): at
+    n = 400 and 4000 replicates each endpoint within 0.15 standard errors (the replicate quantiles'
+    own sd is ~0.04 standard errors, measured over 5 seeds: |offset| <= 0.067). A wrong level
+    (0.99 or 0.995 for 0.95) moves them by 0.6 and 0.9 standard errors."""
+    from scipy.stats import norm
+    rng = np.random.Generator(np.random.PCG64(5))
+    x = rng.normal(3.0, 2.0, size=400)
+    mean, lo, hi, _ = st.mean_with_ci(x, n_boot=4000, seed=1)
+    se = x.std() / np.sqrt(x.size)
+    z = norm.ppf(0.975)
+    assert mean[0] == pytest.approx(x.mean(), abs=1e-12)
+    assert lo[0] == pytest.approx(x.mean() - z * se, abs=0.15 * se)
+    assert hi[0] == pytest.approx(x.mean() + z * se, abs=0.15 * se)
