@@ -36,6 +36,13 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+# Scale-out over MPI (docs/cluster.md): on when an MPI library is found; off, the build is the
+# single-machine engine.
+find_package(MPI COMPONENTS CXX)
+option(QUADMC_MPI "Build `quadmc run` for MPI launchers (mpirun, srun)" ${MPI_CXX_FOUND})
+if(QUADMC_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "QUADMC_MPI is ON but no MPI was found (Debian: openmpi-bin libopenmpi-dev)")
+endif()
 
 # Git commit for the results files' provenance (OpenMC-style self-describing output).
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

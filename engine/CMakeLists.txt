@@ -24,7 +24,7 @@ function(quadmc_module name)
   endif()
 endfunction()
 
-# Dependency order: random <- config <- model <- control <- flight <- study <- io <- runner
+# Dependency order: random <- config <- model <- control <- flight <- study <- io <- runner <- mpi
 quadmc_module(random LIBS)
 target_include_directories(quadmc_random SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
 quadmc_module(config DEPS quadmc::random LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
@@ -38,6 +38,14 @@ quadmc_module(runner DEPS quadmc::io LIBS TBB::tbb)
 add_library(quadmc_engine INTERFACE)
 add_library(quadmc::engine ALIAS quadmc_engine)
 target_link_libraries(quadmc_engine INTERFACE quadmc::runner)
+
+# `quadmc run` under mpirun/srun (docs/cluster.md): a module of its own, so the build without
+# MPI is the single-machine engine unchanged.
+if(QUADMC_MPI)
+  quadmc_module(mpi DEPS quadmc::runner LIBS MPI::MPI_CXX)
+  target_compile_definitions(quadmc_mpi PUBLIC QUADMC_WITH_MPI=1)
+  target_link_libraries(quadmc_engine INTERFACE quadmc::mpi)
+endif()
 
 file(GLOB app_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(quadmc ${app_srcs})

@@ -4,6 +4,9 @@
 
 #include "commands.hpp"
 #include "quadmc/runner/study_runner.hpp"
+#ifdef QUADMC_WITH_MPI
+#include "quadmc/mpi/mpi_runner.hpp"
+#endif
 
 namespace quadmc::app {
 namespace {
@@ -46,8 +49,15 @@ int run(const RunArgs& a, const std::string& command_line) {
   sa.sa_handler = on_sigint;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
-  const auto r = runner::run_study(s, o);
+#ifdef QUADMC_WITH_MPI
+  // Under mpirun/srun: one study over every rank (docs/cluster.md); rank 0 reports.
+  const auto report = mpi::launched_by_mpi() ? mpi::run_study(s, o) : runner::run_study(s, o);
+#else
+  const std::optional<runner::RunReport> report = runner::run_study(s, o);
+#endif
   std::signal(SIGINT, SIG_DFL);
+  if (!report) return kExitOk;  // an MPI worker rank
+  const auto& r = *report;
   if (r.interrupted) {
     std::cerr << "quadmc run: interrupted; finished samples are saved in " << r.partial.string()
               << "\nresume with:\n  " << command_line << " --resume\n";

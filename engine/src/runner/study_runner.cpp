@@ -3,6 +3,7 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 
 #include "quadmc/flight/flight.hpp"
@@ -52,6 +53,30 @@ io::Results make_skeleton(const study::Study& s, const Shard& shard) {
   }
   io::allocate_rows(r);
   return r;
+}
+
+SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt) {
+  auto metric_idx = selected_metrics(s);
+  std::vector<bool> keep(s.sample_count(), false);
+  for (const auto k : s.outputs.trajectory_samples)
+    if (k < keep.size()) keep[k] = true;
+  auto scratch = std::make_shared<tbb::enumerable_thread_specific<SampleScratch>>();
+  return [&s, interrupt, metric_idx = std::move(metric_idx), keep = std::move(keep),
+          scratch](std::uint64_t k) -> std::optional<io::SampleRows> {
+    SampleOptions so;
+    so.keep_trajectories = keep[k];
+    so.decimation = s.outputs.trajectory_decimation;
+    so.run_time_limit_s = s.outputs.run_time_limit_s;
+    so.interrupt = interrupt;
+    auto rows = fly_sample(s, k, so, scratch->local());
+    if (rows)
+      for (auto& run : rows->runs) {
+        std::vector<double> sel;
+        for (const auto m : metric_idx) sel.push_back(run.metrics[m]);
+        run.metrics = std::move(sel);
+      }
+    return rows;
+  };
 }
 
 RunReport run_study(const study::Study& s, const RunOptions& o) {
@@ -109,26 +134,7 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
     log << "resuming " << partial.string() << ": " << report.samples_skipped << " of "
         << report.samples_total << " samples already done\n";
 
-  const auto metric_idx = selected_metrics(s);
-  std::vector<bool> keep(s.sample_count(), false);
-  for (const auto k : s.outputs.trajectory_samples)
-    if (k < keep.size()) keep[k] = true;
-  tbb::enumerable_thread_specific<SampleScratch> scratch;
-  SampleFunction fly = [&](std::uint64_t k) -> std::optional<io::SampleRows> {
-    SampleOptions so;
-    so.keep_trajectories = keep[k];
-    so.decimation = s.outputs.trajectory_decimation;
-    so.run_time_limit_s = s.outputs.run_time_limit_s;
-    so.interrupt = o.interrupt;
-    auto rows = fly_sample(s, k, so, scratch.local());
-    if (rows)
-      for (auto& run : rows->runs) {
-        std::vector<double> sel;
-        for (const auto m : metric_idx) sel.push_back(run.metrics[m]);
-        run.metrics = std::move(sel);
-      }
-    return rows;
-  };
+  SampleFunction fly = sample_function(s, o.interrupt);
   Sink sink = [&](std::span<const io::SampleRows> batch) { file->write(batch); };
   BatchOptions bo;
   bo.threads = o.threads;
@@ -136,7 +142,7 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
   bo.flush_seconds = o.flush_seconds;
   bo.interrupt = o.interrupt;
   Progress progress(o.progress, todo.size() * s.variants.size(), log);
-  const BatchSummary b = run_batch(todo, fly, sink, bo, &progress);
+  const BatchSummary b = (o.batch ? o.batch : run_batch)(todo, fly, sink, bo, &progress);
   report.runs_done = b.runs_done;
   for (const auto k : shard_samples(o.shard, s.sample_count()))
     for (std::size_t v = 0; v < s.variants.size(); ++v) {

@@ -40,6 +40,11 @@ struct BatchSummary {
 BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunction& fly,
                        const Sink& sink, const BatchOptions& options, Progress* progress);
 
+// run_batch's signature: how run_study has its samples flown (RunOptions::batch).
+using BatchFunction =
+    std::function<BatchSummary(std::span<const std::uint64_t>, const SampleFunction&, const Sink&,
+                               const BatchOptions&, Progress*)>;
+
 // The number of threads `threads` means (0: all).
 int resolve_threads(int threads);
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "quadmc/io/results.hpp"
+#include "quadmc/runner/batch.hpp"
 #include "quadmc/runner/progress.hpp"
 #include "quadmc/runner/shard.hpp"
 #include "quadmc/study/study.hpp"
@@ -26,6 +27,9 @@ struct RunOptions {
   double flush_seconds = 5.0;
   const std::atomic<bool>* interrupt = nullptr;
   std::ostream* log = nullptr;  // progress and messages (std::cerr when null)
+  // Flies the samples left to do and feeds the file's sink: run_batch on this machine when
+  // empty; the MPI coordinator (quadmc/mpi/mpi_runner.hpp) spreads them over ranks instead.
+  BatchFunction batch;
 };
 
 struct RunReport {
@@ -44,6 +48,10 @@ io::Results make_skeleton(const study::Study& s, const Shard& shard);
 
 // Indices into metric_specs() of the metrics the study asks for (all when it lists none).
 std::vector<std::size_t> selected_metrics(const study::Study& s);
+
+// The study's per-sample function as run_study flies it (kept trajectories, selected metrics, time
+// limit), with its own per-thread scratch: MPI worker ranks fly their samples with it.
+SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt);
 
 // Throws std::runtime_error (existing output without --force, a partial file of another study,
 // ...) before any flight starts.
