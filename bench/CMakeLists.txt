@@ -3,3 +3,7 @@
 add_executable(quadmc_bench bench_flight.cpp hand_loop.cpp)
 target_link_libraries(quadmc_bench PRIVATE quadmc::engine quadmc_options)
 set_target_properties(quadmc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The writer's ceiling (rows/s into the partial file): docs/cluster.md.
+add_executable(quadmc_bench_writer bench_writer.cpp)
+target_link_libraries(quadmc_bench_writer PRIVATE quadmc::engine quadmc_options)
+set_target_properties(quadmc_bench_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

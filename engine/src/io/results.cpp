@@ -334,6 +334,22 @@ fs::path PartialFile::side_dir(const fs::path& partial) {
   return fs::path(partial.string() + ".d");
 }
 
+fs::path PartialFile::side_file(const fs::path& partial, std::uint64_t sample) {
+  return side_dir(partial) / (sample_group_name(sample) + ".h5");
+}
+
+void PartialFile::write_side_file(const fs::path& partial, std::uint64_t sample,
+                                  std::span<const Trajectory> trajectories) {
+  fs::create_directories(side_dir(partial));
+  const fs::path final_name = side_file(partial, sample);
+  const fs::path tmp = final_name.string() + ".tmp";
+  {
+    h5::Handle tf = h5::create_file(tmp);
+    write_trajectories(tf, sample, trajectories, h5::Storage{false, 4});
+  }
+  fs::rename(tmp, final_name);
+}
+
 PartialFile PartialFile::create(const fs::path& partial, const Results& skeleton) {
   Results r = skeleton;
   if (r.created_utc.empty()) r.created_utc = now_utc();
@@ -396,17 +412,7 @@ void PartialFile::write(std::span<const SampleRows> batch) {
     h5::write_rows(message, stype, first, V, 1, msg.data());
     for (std::size_t m = 0; m < mdsets.size(); ++m)
       h5::write_rows(mdsets[m], H5T_NATIVE_DOUBLE, first, V, 1, r_.metrics[m].data() + first);
-    if (!s.trajectories.empty()) {
-      const fs::path dir = side_dir(path_);
-      fs::create_directories(dir);
-      const fs::path final_name = dir / (sample_group_name(s.sample) + ".h5");
-      const fs::path tmp = final_name.string() + ".tmp";
-      {
-        h5::Handle tf = h5::create_file(tmp);
-        write_trajectories(tf, s.sample, s.trajectories, h5::Storage{false, 4});
-      }
-      fs::rename(tmp, final_name);
-    }
+    if (!s.trajectories.empty()) write_side_file(path_, s.sample, s.trajectories);
   }
   h5::flush(file_);
   // 2. Only then the done flags: a flag set on disk always has its rows before it.

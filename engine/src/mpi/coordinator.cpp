@@ -13,11 +13,16 @@
 
 namespace quadmc::mpi::detail {
 
-Coordinator::Coordinator(int world_size, std::string study_sha256)
+Coordinator::Coordinator(int world_size, std::string study_sha256, std::filesystem::path partial,
+                         const std::vector<std::uint64_t>& kept)
     : world_size_(world_size),
       active_(world_size - 1),
       study_sha256_(std::move(study_sha256)),
-      threads_(static_cast<std::size_t>(world_size), 1) {}
+      threads_(static_cast<std::size_t>(world_size), 1),
+      partial_(std::move(partial)),
+      kept_(kept) {
+  std::sort(kept_.begin(), kept_.end());
+}
 
 std::vector<std::uint64_t> Coordinator::claim(int threads) {
   std::lock_guard lock(mutex_);
@@ -62,6 +67,19 @@ void Coordinator::handle(Message& m, std::vector<io::SampleRows>& got) {
            "): every rank must run the same quadmc");
   } else if (m.tag == kResults) {
     got = unpack(m.bytes);
+    // A worker wrote its kept samples' trajectories itself: their done flags may only be set
+    // once rank 0 sees the files (an output directory on a disk the ranks do not share would
+    // otherwise lose them silently). A missing one is not written, so --resume flies it again.
+    std::erase_if(got, [&](const io::SampleRows& r) {
+      if (!r.trajectories.empty() || !std::binary_search(kept_.begin(), kept_.end(), r.sample))
+        return false;
+      const auto side = io::PartialFile::side_file(partial_, r.sample);
+      if (std::filesystem::exists(side)) return false;
+      fail(who + " wrote the trajectories of sample " + std::to_string(r.sample) + " to " +
+           side.string() +
+           ", which rank 0 does not see: -o must be on a filesystem every rank shares");
+      return true;
+    });
   } else if (m.tag == kError) {
     fail(who + ": " + std::string(reinterpret_cast<const char*>(m.bytes.data()), m.bytes.size()));
   } else {

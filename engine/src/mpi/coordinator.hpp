@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <mutex>
 #include <span>
 #include <string>
@@ -17,7 +18,9 @@ namespace quadmc::mpi::detail {
 
 class Coordinator {
  public:
-  Coordinator(int world_size, std::string study_sha256);
+  // `partial`: where workers put kept trajectories (side files); `kept`: the samples with them.
+  Coordinator(int world_size, std::string study_sha256, std::filesystem::path partial,
+              const std::vector<std::uint64_t>& kept);
 
   runner::BatchSummary run(std::span<const std::uint64_t> samples,
                            const runner::SampleFunction& fly, const runner::Sink& sink,
@@ -37,6 +40,8 @@ class Coordinator {
   int active_;  // workers not yet sent a stop
   std::string study_sha256_;
   std::vector<int> threads_;
+  std::filesystem::path partial_;
+  std::vector<std::uint64_t> kept_;  // sorted
 
   std::mutex mutex_;  // the dealer: rank 0's own flying thread claims blocks too
   std::span<const std::uint64_t> samples_;

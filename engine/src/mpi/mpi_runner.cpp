@@ -40,12 +40,14 @@ class Session {
 };
 
 // A worker rank: say hello, then fly each block rank 0 deals with runner::run_batch on all this
-// rank's threads and send the rows back, until rank 0 sends an empty block.
+// rank's threads, write the block's kept trajectories to the partial file's side directory (a
+// filesystem shared with rank 0) and send the rows back, until rank 0 sends an empty block.
 void work(const study::Study& s, const runner::RunOptions& o, const std::string& sha) {
   const int threads = runner::resolve_threads(o.threads);
   detail::send_text(0, detail::kHello,
                     std::to_string(threads) + " " + sha + " " + std::string(kGitCommit));
   const runner::SampleFunction fly = runner::sample_function(s, o.interrupt);
+  const auto partial = runner::partial_path(o.output);
   runner::BatchOptions bo;
   bo.threads = o.threads;
   bo.flush_samples = std::numeric_limits<std::size_t>::max();  // one sink call per block
@@ -62,6 +64,13 @@ void work(const study::Study& s, const runner::RunOptions& o, const std::string&
             rows.insert(rows.end(), done.begin(), done.end());
           },
           bo, nullptr);
+      // Kept trajectories: compressed into their side files here, in parallel with every other
+      // rank, rather than on rank 0's one writer thread (docs/cluster.md, the writer's ceiling).
+      for (auto& r : rows)
+        if (!r.trajectories.empty()) {
+          io::PartialFile::write_side_file(partial, r.sample, r.trajectories);
+          r.trajectories.clear();
+        }
       detail::send(0, detail::kResults, pack(rows));
     } catch (const std::exception& e) {
       detail::send_text(0, detail::kError, e.what());
@@ -93,7 +102,8 @@ std::optional<runner::RunReport> run_study(const study::Study& s,
     }
     return std::nullopt;
   }
-  detail::Coordinator coordinator(session.size(), sha);
+  detail::Coordinator coordinator(session.size(), sha, runner::partial_path(options.output),
+                                  s.outputs.trajectory_samples);
   runner::RunOptions o = options;
   o.batch = [&coordinator](std::span<const std::uint64_t> samples,
                            const runner::SampleFunction& fly, const runner::Sink& sink,

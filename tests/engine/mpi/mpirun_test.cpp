@@ -119,14 +119,18 @@ void expect_same(const fs::path& a, const fs::path& b) {
   }
 }
 
-// The tiny study with `samples` samples (fewer than the ranks when small).
-fs::path tiny_with(const fs::path& dir, int samples) {
+// The tiny study with `samples` samples (fewer than the ranks when small), keeping the
+// trajectories of `kept` samples (0..kept-1).
+fs::path tiny_with(const fs::path& dir, int samples, int kept = 1) {
   std::string text = slurp(kData / "tiny.json");
   const std::string key = "\"samples\": 6";
   text.replace(text.find(key), key.size(), "\"samples\": " + std::to_string(samples));
-  const std::string kept = "\"trajectory_samples\": [1]";
-  text.replace(text.find(kept), kept.size(), "\"trajectory_samples\": [0]");
-  const fs::path p = dir / ("tiny" + std::to_string(samples) + ".json");
+  std::string list;
+  for (int k = 0; k < kept; ++k) list += (k ? ", " : "") + std::to_string(k);
+  const std::string traj = "\"trajectory_samples\": [1]";
+  text.replace(text.find(traj), traj.size(), "\"trajectory_samples\": [" + list + "]");
+  const fs::path p =
+      dir / ("tiny" + std::to_string(samples) + "-" + std::to_string(kept) + ".json");
   std::ofstream(p) << text;
   return p;
 }
@@ -152,6 +156,23 @@ TEST(MpiRun, TwoAndThreeRanksWriteTheSingleMachineFile) {
   const auto log = slurp(d / "n3.log");
   EXPECT_EQ(count(log, "done: 24 of 24 runs"), 1u) << log;
   EXPECT_EQ(count(log, "wrote "), 1u) << log;
+}
+
+// Every sample's trajectories kept: the worker ranks write their side files themselves (rank 0
+// only checks they are there); the final file holds them all, as on one machine.
+TEST(MpiRun, TrajectoriesWrittenByWorkersEqualTheSingleMachineFile) {
+  const auto d = scratch_dir("trajectories");
+  const auto study = tiny_with(d, 6, 6).string();
+  ASSERT_EQ(run_one({study, "-o", (d / "one.h5").string(), "--progress", "none"}, d / "log"), 0)
+      << slurp(d / "log");
+  ASSERT_EQ(
+      run_mpi(3, {study, "-o", (d / "n3.h5").string(), "--threads", "1", "--progress", "none"},
+              d / "log"),
+      0)
+      << slurp(d / "log");
+  expect_same(d / "one.h5", d / "n3.h5");
+  EXPECT_EQ(io::read_results(d / "n3.h5").trajectory_samples.size(), 6u);
+  EXPECT_FALSE(fs::exists(d / "n3.h5.partial.d"));
 }
 
 TEST(MpiRun, FewerSamplesThanRanks) {

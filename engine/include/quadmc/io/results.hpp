@@ -129,6 +129,13 @@ class PartialFile {
   void close();
 
   static std::filesystem::path side_dir(const std::filesystem::path& partial);
+  // Writes one sample's kept trajectories as the side file side_dir/sample_<K>.h5 (temporary +
+  // rename). write() does this for samples that carry trajectories; an MPI worker rank calls it
+  // itself before sending the rows, so compression runs on every rank instead of on the writer.
+  static void write_side_file(const std::filesystem::path& partial, std::uint64_t sample,
+                              std::span<const Trajectory> trajectories);
+  static std::filesystem::path side_file(const std::filesystem::path& partial,
+                                         std::uint64_t sample);
 
  private:
   PartialFile(std::filesystem::path p, Results r, h5::Handle f)
