@@ -37,9 +37,16 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 # Scale-out over MPI (docs/cluster.md): on when an MPI library is found; off, the build is the
-# single-machine engine.
+# single-machine engine. Off by default in the sanitizer build: Open MPI keeps allocations past
+# MPI_Finalize (it ships /usr/share/openmpi/openmpi-valgrind.supp for them), which LeakSanitizer
+# (scripts/test: detect_leaks=1) would report as failures of every mpirun test; the release
+# build runs the MPI tests, and this session could not try the sanitizer build.
 find_package(MPI COMPONENTS CXX)
-option(QUADMC_MPI "Build `quadmc run` for MPI launchers (mpirun, srun)" ${MPI_CXX_FOUND})
+set(quadmc_mpi_default ${MPI_CXX_FOUND})
+if(QUADMC_SANITIZE)
+  set(quadmc_mpi_default OFF)
+endif()
+option(QUADMC_MPI "Build `quadmc run` for MPI launchers (mpirun, srun)" ${quadmc_mpi_default})
 if(QUADMC_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "QUADMC_MPI is ON but no MPI was found (Debian: openmpi-bin libopenmpi-dev)")
 endif()
