@@ -385,41 +385,58 @@ void PartialFile::write(std::span<const SampleRows> batch) {
   for (const auto& spec : r_.metric_specs) mdsets.push_back(h5::open_dataset(mgroup, spec.name));
   h5::Handle stype = h5::string_type(kMessageLength);
 
-  // 1. Rows (and kept trajectories as whole side files renamed into place).
+  // 1. Rows (and kept trajectories as whole side files renamed into place). Each run of
+  //    consecutive samples (the runner's and the MPI ranks' blocks are consecutive) is one
+  //    hyperslab write per dataset: the per-call cost, not the bytes, bounds the writer
+  //    (docs/cluster.md). Stable order: a sample given twice keeps its last rows, as before.
+  std::vector<const SampleRows*> order;
   for (const auto& s : batch) {
     if (s.sample >= r_.sample_count || s.runs.size() != V)
       throw std::invalid_argument("sample rows out of range");
-    const std::uint64_t first = s.sample * V;
-    std::vector<std::int32_t> st(V);
-    std::vector<double> wt(V);
-    std::vector<char> msg(V * kMessageLength, '\0');
-    for (std::uint64_t v = 0; v < V; ++v) {
-      const auto& run = s.runs[v];
+    for (const auto& run : s.runs)
       if (run.metrics.size() != r_.metric_specs.size())
         throw std::invalid_argument("metric count of a run");
-      st[v] = run.status;
-      wt[v] = run.wall_time_s;
-      std::memcpy(msg.data() + v * kMessageLength, run.message.data(),
-                  std::min(kMessageLength, run.message.size()));
+    order.push_back(&s);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const SampleRows* a, const SampleRows* b) { return a->sample < b->sample; });
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges;  // [first sample, count]
+  for (const SampleRows* s : order) {
+    const std::uint64_t first = s->sample * V;
+    for (std::uint64_t v = 0; v < V; ++v) {
+      const auto& run = s->runs[v];
       const std::uint64_t k = first + v;
       r_.status[k] = run.status;
       r_.wall_time_s[k] = run.wall_time_s;
       r_.message[k] = run.message.substr(0, kMessageLength);
       for (std::size_t m = 0; m < mdsets.size(); ++m) r_.metrics[m][k] = run.metrics[m];
     }
-    h5::write_rows(status, H5T_NATIVE_INT32, first, V, 1, st.data());
-    h5::write_rows(wall, H5T_NATIVE_DOUBLE, first, V, 1, wt.data());
-    h5::write_rows(message, stype, first, V, 1, msg.data());
-    for (std::size_t m = 0; m < mdsets.size(); ++m)
-      h5::write_rows(mdsets[m], H5T_NATIVE_DOUBLE, first, V, 1, r_.metrics[m].data() + first);
-    if (!s.trajectories.empty()) write_side_file(path_, s.sample, s.trajectories);
+    if (!ranges.empty() && ranges.back().first + ranges.back().second == s->sample)
+      ++ranges.back().second;
+    else
+      ranges.emplace_back(s->sample, 1);
   }
+  for (const auto& [sample, count] : ranges) {
+    const std::uint64_t first = sample * V, n = count * V;
+    std::vector<char> msg(n * kMessageLength, '\0');
+    for (std::uint64_t i = 0; i < n; ++i)
+      std::memcpy(msg.data() + i * kMessageLength, r_.message[first + i].data(),
+                  r_.message[first + i].size());
+    h5::write_rows(status, H5T_NATIVE_INT32, first, n, 1, r_.status.data() + first);
+    h5::write_rows(wall, H5T_NATIVE_DOUBLE, first, n, 1, r_.wall_time_s.data() + first);
+    h5::write_rows(message, stype, first, n, 1, msg.data());
+    for (std::size_t m = 0; m < mdsets.size(); ++m)
+      h5::write_rows(mdsets[m], H5T_NATIVE_DOUBLE, first, n, 1, r_.metrics[m].data() + first);
+  }
+  for (const SampleRows* s : order)
+    if (!s->trajectories.empty()) write_side_file(path_, s->sample, s->trajectories);
   h5::flush(file_);
   // 2. Only then the done flags: a flag set on disk always has its rows before it.
-  const std::vector<std::uint8_t> ones(V, 1);
-  for (const auto& s : batch) {
-    h5::write_rows(done, H5T_NATIVE_UINT8, s.sample * V, V, 1, ones.data());
-    std::fill_n(r_.done.begin() + static_cast<std::ptrdiff_t>(s.sample * V), V, 1);
+  for (const auto& [sample, count] : ranges) {
+    const std::uint64_t first = sample * V, n = count * V;
+    const std::vector<std::uint8_t> ones(n, 1);
+    h5::write_rows(done, H5T_NATIVE_UINT8, first, n, 1, ones.data());
+    std::fill_n(r_.done.begin() + static_cast<std::ptrdiff_t>(first), n, 1);
   }
   h5::flush(file_);
 }
