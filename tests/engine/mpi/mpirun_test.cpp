@@ -227,6 +227,29 @@ TEST(MpiRun, RefusalOnRankZeroEndsTheJob) {
   EXPECT_NE(slurp(d / "log").find("already complete"), std::string::npos) << slurp(d / "log");
 }
 
+// Ranks that read different studies (MPMD: rank 1 gets another file): rank 0 stops the job with
+// a message naming the rank, before any of that rank's rows could be written.
+TEST(MpiRun, RanksWithAnotherStudyAreRefused) {
+  const auto d = scratch_dir("mismatch");
+  const auto other = tiny_with(d, 5).string();
+  std::vector<std::string> args{"--oversubscribe"};
+  if (geteuid() == 0) args.push_back("--allow-run-as-root");
+  const std::string out = (d / "r.h5").string();
+  for (const std::string& study : {(kData / "tiny.json").string(), other}) {
+    if (study == other) args.push_back(":");
+    for (const std::string& a :
+         {std::string("-n"), std::string("1"), std::string(QUADMC_CLI), std::string("run"), study,
+          std::string("-o"), out, std::string("--threads"), std::string("1"),
+          std::string("--progress"), std::string("none")})
+      args.push_back(a);
+  }
+  const int rc = wait_for(spawn(QUADMC_MPIEXEC, args, d / "log"));
+  EXPECT_EQ(rc, 2) << slurp(d / "log");
+  EXPECT_NE(slurp(d / "log").find("rank 1 read another study"), std::string::npos)
+      << slurp(d / "log");
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // The pid of rank `rank` among the children of mpirun `parent` (Open MPI puts the rank in each
 // process's environment); -1 while it is not started.
 pid_t rank_pid(pid_t parent, int rank) {
