@@ -115,7 +115,11 @@ def saturation_sentence(res: "rio.Results") -> Optional[str]:
                 f"({sat['metric']}, baseline {sat['baseline_from']}: median "
                 f"{100 * sat['baseline_median']:.2g} % of the {unit}, take-off).")
     mostly = [v for v, (above, flown) in sat["per_variant"].items() if flown and above > flown / 2]
-    where = f" (most runs of {', '.join(mostly)})" if mostly else ""
+    windy = [v for v, f in zip(res.variant_names, res.variant_factors()) if f.get("wind")]
+    if mostly and set(mostly) == set(windy) and len(windy) > 2:
+        where = f" (most runs of each of the {len(windy)} variants with wind on)"
+    else:
+        where = f" (most runs of {', '.join(mostly)})" if mostly else ""
     return (f"Motors at a voltage limit beyond take-off: {sat['runs']} of {sat['of']} runs"
             f"{where} spend more than {FACTOR:g} times what {sat['baseline_from']} spend "
             f"(median {100 * sat['baseline_median']:.2g} % of the {unit}), a median "

@@ -1,4 +1,6 @@
-"""Figures of the report (PNG, matplotlib Agg backend, units on every axis)."""
+"""Figures of the flights: wind (Figs. 4-5), trajectories (Figs. 7-8), rotor speeds (PNG,
+matplotlib Agg backend, units on every axis). Each returns (path, caption) or None; the
+caption counts what the figure shows."""
 
 from __future__ import annotations
 
@@ -14,25 +16,14 @@ import numpy as np  # noqa: E402
 from . import analysis  # noqa: E402
 from . import paper  # noqa: E402
 from . import wind  # noqa: E402
+from .figures_common import save as _save, unit as _unit, variant_style  # noqa: E402
 from .io import base_config  # noqa: E402
 
-DPI = 110
 DEFAULT_UNITS = {"t": "s", "position": "m", "velocity_body": "m/s", "euler": "rad",
                  "omega_body": "rad/s", "rotor_speed": "rad/s", "rotor_speed_cmd": "rad/s",
                  "motor_current": "A", "motor_voltage": "V", "wind_inertial": "m/s",
-                 "desired_velocity": "m/s"}
-COLORS = {"simplified": "tab:blue", "no_friction": "tab:orange", "full": "tab:green"}
-
-
-def _save(fig, outdir: str, name: str) -> str:
-    path = os.path.join(outdir, name)
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
-    return path
-
-
-def _unit(units: str) -> str:
-    return f" [{units}]" if units else " [-]"
+                 "desired_velocity": "m/s", "velocity_inertial": "m/s"}
+MAX_TRAJECTORY_VARIANTS = 6
 
 
 def _duration(study: dict) -> float:
@@ -67,76 +58,153 @@ def gusts(a, outdir: str) -> str:
     ax.set_title("Gust sequence, eq (18) (paper Fig. 4)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    return _save(fig, outdir, "fig4_gusts.png")
+    drawn = "the Python recomputation and, dashed, the engine's stored wind" \
+        if a.wind_check is not None else "the Python recomputation (no stored wind to compare)"
+    return _save(fig, outdir, "fig4_gusts.png"), f"Gust speed of eq (18) from this study: {drawn}."
 
 
-def profile(a, outdir: str) -> str:
-    """Fig. 5: eq (19) with the paper's V_0y = 3 m/s and the study's y0 and p."""
+def _profile_exponents(a) -> List[float]:
+    """The study's profile exponents: its grid or choice values, or the 5th, 50th and 95th
+    percentiles of a dispersed one, or the base value."""
+    res = a.res
+    for name, pointer in res.param_pointers.items():
+        if pointer == "/wind/profile_exponent" and res.params[name].size:
+            values = res.choices(name)
+            if values and all(isinstance(v, (int, float)) for v in values):
+                return sorted({float(v) for v in values})
+            return [float(q) for q in np.percentile(res.params[name], [5, 50, 95])]
+    return [a.wind_spec.profile_exponent]
+
+
+def profile(a, outdir: str):
+    """Fig. 5: eq (19) with this study's reference altitude and exponent(s), scaled to the
+    study's largest eq (18) speed (the paper drew V_0y = 3 m/s)."""
     spec = a.wind_spec
-    y = np.linspace(0.0, paper.FIG5_PROFILE["valid_below_m"], 500)
-    v = paper.FIG5_PROFILE["V_0y_m_s"] * wind.profile_factor(y, spec)
+    t = np.linspace(0.0, _duration(a.res.study), 2001)
+    v0 = float(np.max(wind.gust_speed(t, spec)))
+    top = max(paper.FIG5_PROFILE["valid_below_m"], 2 * spec.profile_ref_altitude)
+    y = np.linspace(0.0, top, 500)
     fig, ax = plt.subplots(figsize=(4.8, 4.2))
-    ax.plot(v, y, color="tab:blue", lw=2)
-    ax.set_xlabel("wind speed V_wy [m/s]")
+    exps = _profile_exponents(a)
+    for i, p in enumerate(exps):
+        s = wind.WindSpec(**{**spec.__dict__, "profile_exponent": p})
+        ax.plot(v0 * wind.profile_factor(y, s), y, lw=2, label=f"p = {p:.3g}", **variant_style(i))
+    ax.set_xlabel("wind speed V_w(y) [m/s]")
     ax.set_ylabel("altitude y [m]")
-    ax.set_title(f"Wind profile, eq (19): V_0y = {paper.FIG5_PROFILE['V_0y_m_s']:g} m/s, "
-                 f"y0 = {spec.profile_ref_altitude:g} m, p = {spec.profile_exponent:g}",
-                 fontsize=9)
+    ax.set_title(f"Wind profile, eq (19): V(y0) = {v0:.3g} m/s, y0 = "
+                 f"{spec.profile_ref_altitude:g} m", fontsize=9)
     ax.grid(alpha=0.3)
-    return _save(fig, outdir, "fig5_profile.png")
+    if len(exps) > 1:
+        ax.legend(fontsize=8)
+    what = (f"{len(exps)} profile exponents of the study" if len(exps) > 1
+            else f"the study's exponent p = {exps[0]:.3g}")
+    return _save(fig, outdir, "fig5_profile.png"), (
+        f"Altitude profile of the wind, eq (19), for {what}, at the study's largest gust "
+        f"speed {v0:.3g} m/s.")
 
 
-def _paper_variants(a) -> List[str]:
+def trajectory_variants(a) -> List[str]:
+    """The variants drawn in the trajectory figures: the reference, the variant with the most
+    factors on, then the others in the file's order, at most MAX_TRAJECTORY_VARIANTS."""
     res = a.res
     have = a.res.trajectories.get(a.trajectory_sample, {})
-    chosen = []
-    for factors, name in ((paper.SIMPLIFIED_FACTORS, "simplified"),
-                          (paper.E1_FACTORS, "no_friction"), (paper.E2_FACTORS, "full")):
-        v = paper.find_variant(res, factors, (name,))
-        if v is not None and res.variant_names[v] in have:
-            chosen.append(res.variant_names[v])
-    return chosen or sorted(have)[:4]
+    order = list(range(res.n_variants))
+    factors = res.variant_factors()
+    most = max(order, key=lambda v: (sum(factors[v].values()), -v)) if order else None
+    first = [v for v in (a.reference, most) if v is not None]
+    ranked = first + [v for v in order if v not in first]
+    names = [res.variant_names[v] for v in dict.fromkeys(ranked) if res.variant_names[v] in have]
+    return names[:MAX_TRAJECTORY_VARIANTS]
 
 
-def _trajectory_grid(a, outdir, name, title, rows) -> Optional[str]:
-    """rows: list of (signal, labels, scale, unit override) -> one subplot row per signal."""
+def _style(a, name: str) -> dict:
+    """The variant's colour and line style; the reference drawn wider, so that a variant that
+    flies on top of it leaves it visible as a halo."""
+    names = a.res.variant_names
+    ref = names[a.reference] if a.reference is not None else None
+    return {**variant_style(names.index(name) if name in names else len(names)),
+            "lw": 2.4 if name == ref else 1.1}
+
+
+def rotation_from_euler(euler: np.ndarray) -> np.ndarray:
+    """(n, 3, 3) body-to-inertial rotations R_y(psi) R_z(theta) R_x(gamma) (MODEL.md eq 2),
+    for files written before velocity_inertial was stored."""
+    g, th, ps = euler[:, 0], euler[:, 1], euler[:, 2]
+    one, zero = np.ones_like(g), np.zeros_like(g)
+
+    def mat(rows):
+        return np.stack([np.stack(r, axis=-1) for r in rows], axis=-2)
+
+    rx = mat([[one, zero, zero], [zero, np.cos(g), -np.sin(g)], [zero, np.sin(g), np.cos(g)]])
+    rz = mat([[np.cos(th), -np.sin(th), zero], [np.sin(th), np.cos(th), zero],
+              [zero, zero, one]])
+    ry = mat([[np.cos(ps), zero, np.sin(ps)], [zero, one, zero], [-np.sin(ps), zero, np.cos(ps)]])
+    return ry @ rz @ rx
+
+
+def inertial_velocity(signals: Dict[str, np.ndarray]) -> Optional[np.ndarray]:
+    """The stored velocity_inertial, else the body velocity rotated by the stored angles."""
+    if "velocity_inertial" in signals:
+        return signals["velocity_inertial"]
+    if {"velocity_body", "euler"} <= set(signals):
+        return np.einsum("nij,nj->ni", rotation_from_euler(signals["euler"]),
+                         signals["velocity_body"])
+    return None
+
+
+def _trajectory_grid(a, outdir, name, title, rows):
+    """rows: list of (signal, labels, scale, unit override) -> one subplot row per signal.
+    The signal "velocity_inertial" is drawn with desired_velocity (black, dashed)."""
     sample = a.trajectory_sample
     if sample is None:
         return None
     signals = a.res.trajectories[sample]
-    variants = _paper_variants(a)
-    rows = [r for r in rows if all(r[0] in signals[v] and "t" in signals[v] for v in variants)]
+    variants = trajectory_variants(a)
+
+    def get(v, sig):
+        return inertial_velocity(signals[v]) if sig == "velocity_inertial" else \
+            signals[v].get(sig)
+
+    rows = [r for r in rows if all(get(v, r[0]) is not None and "t" in signals[v]
+                                   for v in variants)]
     if not variants or not rows:
         return None
-    fig, axes = plt.subplots(len(rows), 3, figsize=(12, 3.0 * len(rows)), squeeze=False,
+    fig, axes = plt.subplots(len(rows), 3, figsize=(12, 2.8 * len(rows)), squeeze=False,
                              layout="constrained")
+    desired_drawn = False
     for i, (sig, labels, scale, unit) in enumerate(rows):
         for j in range(3):
             ax = axes[i][j]
             for v in variants:
-                data = signals[v][sig]
-                if data.ndim == 1 or data.shape[1] <= j:
-                    continue
-                ax.plot(signals[v]["t"], data[:, j] * scale, lw=1.1, label=v,
-                        color=COLORS.get(v))
+                data = get(v, sig)
+                ax.plot(signals[v]["t"], data[:, j] * scale, label=v, **_style(a, v))
+            if sig == "velocity_inertial" and "desired_velocity" in signals[variants[0]]:
+                ax.plot(signals[variants[0]]["t"], signals[variants[0]]["desired_velocity"][:, j],
+                        color="black", lw=1.0, ls=(0, (4, 2)), label="desired", zorder=0)
+                desired_drawn = True
             ax.set_xlabel("time t [s]")
             units = unit or a.res.trajectory_units.get(sig, DEFAULT_UNITS.get(sig, ""))
             ax.set_ylabel(f"{labels[j]}{_unit(units)}")
             ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=8)
+    axes[0][0].legend(fontsize=7)
     fig.suptitle(f"{title} (sample {sample})")
-    return _save(fig, outdir, name)
+    extra = "; black dashed: the desired velocity" if desired_drawn else ""
+    return _save(fig, outdir, name), (
+        f"{len(variants)} variant(s) of sample {sample}: {', '.join(variants)} (one colour and "
+        f"line style each{extra}).")
 
 
-def velocities(a, outdir: str) -> Optional[str]:
-    """Fig. 7: body linear and angular velocities of the paper's three models."""
+def velocities(a, outdir: str):
+    """Fig. 7: inertial velocity against the desired one, body linear and angular velocities."""
     return _trajectory_grid(a, outdir, "fig7_velocities.png",
-                            "Linear and angular velocities (paper Fig. 7)",
-                            [("velocity_body", ["V_X", "V_Y", "V_Z"], 1.0, None),
+                            "Velocities (paper Fig. 7: body V and Omega)",
+                            [("velocity_inertial", ["v_x inertial", "v_y inertial (up)",
+                                                    "v_z inertial"], 1.0, "m/s"),
+                             ("velocity_body", ["V_X", "V_Y", "V_Z"], 1.0, None),
                              ("omega_body", ["Omega_X", "Omega_Y", "Omega_Z"], 1.0, None)])
 
 
-def coordinates(a, outdir: str) -> Optional[str]:
+def coordinates(a, outdir: str):
     """Fig. 8: inertial coordinates and Euler angles (shown in degrees)."""
     return _trajectory_grid(a, outdir, "fig8_coordinates.png",
                             "Coordinates and angles (paper Fig. 8)",
@@ -145,213 +213,92 @@ def coordinates(a, outdir: str) -> Optional[str]:
                               180.0 / np.pi, "deg")])
 
 
-def rotor_speeds(a, outdir: str) -> Optional[str]:
-    """Rotor speeds of the three models: what Table I integrates."""
+def _rotor_panels(a, outdir, name, title, curves):
+    fig, axes = plt.subplots(2, 2, figsize=(11, 5.6), squeeze=False, layout="constrained")
+    for k in range(4):
+        ax = axes[k // 2][k % 2]
+        for label, v, t, w in curves:
+            ax.plot(t, w[:, k], label=label, **_style(a, v))
+        ax.set_xlabel("time t [s]")
+        ax.set_ylabel(title[1].format(k=k + 1))
+        ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=7)
+    fig.suptitle(f"{title[0]} (sample {a.trajectory_sample})")
+    return _save(fig, outdir, name)
+
+
+def rotor_speeds(a, outdir: str):
+    """Rotor speeds of the drawn variants: what Table I integrates."""
     sample = a.trajectory_sample
     if sample is None:
         return None
     signals = a.res.trajectories[sample]
-    variants = [v for v in _paper_variants(a) if "rotor_speed" in signals[v]]
+    variants = [v for v in trajectory_variants(a) if "rotor_speed" in signals[v]]
     if not variants:
         return None
-    fig, axes = plt.subplots(2, 2, figsize=(11, 6), squeeze=False, layout="constrained")
-    for k in range(4):
-        ax = axes[k // 2][k % 2]
-        for v in variants:
-            ax.plot(signals[v]["t"], signals[v]["rotor_speed"][:, k], lw=1.0, label=v,
-                    color=COLORS.get(v))
-        ax.set_xlabel("time t [s]")
-        ax.set_ylabel(f"rotor {k + 1} speed w_{k + 1} [rad/s]")
-        ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=8)
-    fig.suptitle(f"Rotor speeds (sample {sample})")
-    return _save(fig, outdir, "rotor_speeds.png")
+    path = _rotor_panels(a, outdir, "rotor_speeds.png", ("Rotor speeds", "rotor {k} speed "
+                         "w_{k} [rad/s]"), [(v, v, signals[v]["t"], signals[v]["rotor_speed"])
+                                            for v in variants])
+    return path, f"Rotor speeds of {len(variants)} variant(s): {', '.join(variants)}."
 
 
-def rotor_speed_differences(a, outdir: str) -> Optional[str]:
-    """w_k(reference) - w_k(variant) for the paper's variants: the integrand of Table I."""
+def rotor_speed_differences(a, outdir: str):
+    """w_k(reference) - w_k(variant): the integrand of the e_rotor metrics (Table I)."""
     sample = a.trajectory_sample
     if sample is None or a.reference is None:
         return None
     signals = a.res.trajectories[sample]
     ref = a.res.variant_names[a.reference]
-    others = [v for v in _paper_variants(a) if v != ref and "rotor_speed" in signals[v]]
-    if ref not in signals or "rotor_speed" not in signals[ref] or not others:
+    if ref not in signals or "rotor_speed" not in signals[ref]:
         return None
     w_ref = signals[ref]["rotor_speed"]
-    fig, axes = plt.subplots(2, 2, figsize=(11, 6), squeeze=False, layout="constrained")
-    for k in range(4):
-        ax = axes[k // 2][k % 2]
-        for v in others:
-            w = signals[v]["rotor_speed"]
-            if w.shape != w_ref.shape:
-                continue
-            ax.plot(signals[v]["t"], w_ref[:, k] - w[:, k], lw=1.0, label=f"{ref} - {v}",
-                    color=COLORS.get(v))
-        ax.set_xlabel("time t [s]")
-        ax.set_ylabel(f"w_{k + 1} difference [rad/s]")
-        ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=8)
-    fig.suptitle(f"Rotor-speed differences from {ref}, the integrand of Table I (sample {sample})")
-    return _save(fig, outdir, "rotor_speed_differences.png")
-
-
-def _grid(n: int, ncols: int = 3, h: float = 2.8, w: float = 4.6):
-    nrows = max(1, int(np.ceil(n / ncols)))
-    fig, axes = plt.subplots(nrows, ncols, figsize=(w * ncols, h * nrows), squeeze=False,
-                             layout="constrained")
-    flat = [ax for row in axes for ax in row]
-    for ax in flat[n:]:
-        ax.axis("off")
-    return fig, flat
-
-
-def effects(a, outdir: str) -> Optional[str]:
-    """Effect bars with their bootstrap intervals, one panel per metric."""
-    by_metric: Dict[str, list] = {}
-    for e in a.effects:
-        if np.isfinite(e.effect):
-            by_metric.setdefault(e.metric, []).append(e)
-    metrics = [m for m in sorted(by_metric) if any(e.effect != 0 for e in by_metric[m])]
-    if not metrics:
+    others = [v for v in trajectory_variants(a) if v != ref and "rotor_speed" in signals[v]
+              and signals[v]["rotor_speed"].shape == w_ref.shape]
+    if not others:
         return None
-    fig, axes = _grid(len(metrics), h=0.22 * max(len(by_metric[m]) for m in metrics) + 1.3)
-    for ax, m in zip(axes, metrics):
-        rows = by_metric[m][::-1]
-        pos = np.arange(len(rows))
-        eff = np.array([e.effect for e in rows])
-        lo = np.array([e.ci_low for e in rows])
-        hi = np.array([e.ci_high for e in rows])
-        colors = ["tab:red" if e.significant() else "tab:gray" for e in rows]
-        ax.barh(pos, eff, color=colors)
-        ok = np.isfinite(lo) & np.isfinite(hi)
-        if ok.any():
-            # A percentile interval need not contain the mean (skewed or near-constant data):
-            # clip the error bar at the mean rather than fail.
-            xerr = [np.maximum(eff[ok] - lo[ok], 0), np.maximum(hi[ok] - eff[ok], 0)]
-            ax.errorbar(eff[ok], pos[ok], xerr=xerr, fmt="none", ecolor="black", capsize=3,
-                        lw=1)
-        ax.set_yticks(pos, [e.term for e in rows], fontsize=7)
-        ax.axvline(0, color="black", lw=0.6)
-        ax.set_xlabel(f"effect on {m}{_unit(rows[0].units)}", fontsize=8)
-        ax.tick_params(axis="x", labelsize=7)
-    level = a.settings["level"]
-    fig.suptitle(f"Effects (mean paired difference) with {level:.0%} bootstrap intervals; "
-                 "red: interval excludes 0", fontsize=10)
-    return _save(fig, outdir, "effects.png")
+    path = _rotor_panels(a, outdir, "rotor_speed_differences.png",
+                         (f"Rotor-speed differences from {ref}", "w_{k} difference [rad/s]"),
+                         [(f"{ref} - {v}", v, signals[v]["t"], w_ref - signals[v]["rotor_speed"])
+                          for v in others])
+    return path, (f"Rotor-speed differences of {len(others)} variant(s) from the reference "
+                  f"{ref}: the e_rotor metrics integrate their squares.")
 
 
-def variance_shares(a, outdir: str) -> Optional[str]:
-    metrics = [m for m in sorted(a.shares) if all(np.isfinite(v) for v in a.shares[m].values())]
-    if not metrics:
-        return None
-    terms = sorted({t for m in metrics for t in a.shares[m]},
-                   key=lambda t: -sum(a.shares[m].get(t, 0) for m in metrics))
-    fig, ax = plt.subplots(figsize=(9, 0.35 * len(metrics) + 1.8))
-    left = np.zeros(len(metrics))
-    cmap = plt.get_cmap("tab20")
-    for i, t in enumerate(terms):
-        vals = np.array([a.shares[m].get(t, 0.0) for m in metrics]) * 100
-        ax.barh(metrics, vals, left=left, color=cmap(i % 20), label=t)
-        left += vals
-    ax.set_xlabel("share of total variance [%]")
-    ax.set_ylabel("metric")
-    ax.set_xlim(0, 100)
-    ax.tick_params(axis="y", labelsize=7)
-    ax.legend(fontsize=7, bbox_to_anchor=(1.01, 1), loc="upper left")
-    ax.set_title("ANOVA variance shares")
-    return _save(fig, outdir, "variance_shares.png")
+STATS_CAPTIONS = {
+    "effects": "Effects with their bootstrap intervals over samples; red where the interval "
+               "excludes 0.",
+    "variance_shares": "Share of each metric's variance explained by each term.",
+    "distributions": "Distribution of each metric per variant (successful runs).",
+    "sensitivity": "Sensitivity of the metrics to the sampled parameters.",
+}
 
 
-def distributions(a, outdir: str) -> Optional[str]:
-    """Distribution of each metric per variant (successful runs), box plot with the points."""
-    res = a.res
-    ok_run = res.status == 0
-    metrics = [m for m in sorted(res.metrics) if np.isfinite(res.metrics[m][ok_run]).any()]
-    if not metrics:
-        return None
-    fig, axes = _grid(len(metrics), h=3.2)
-    rng = np.random.Generator(np.random.PCG64(0))  # jitter only
-    for ax, m in zip(axes, metrics):
-        data = []
-        for v in range(res.n_variants):
-            vals = res.metrics[m][ok_run & (res.variant_id == v)]
-            data.append(vals[np.isfinite(vals)])
-        keep = [i for i, d in enumerate(data) if d.size]
-        if not keep:
-            ax.axis("off")
-            continue
-        ax.boxplot([data[i] for i in keep], positions=range(len(keep)), widths=0.6,
-                   showfliers=False)
-        for j, i in enumerate(keep):
-            d = data[i][: 400]
-            ax.plot(j + rng.uniform(-0.15, 0.15, d.size), d, ".", ms=2, alpha=0.5,
-                    color="tab:blue")
-        ax.set_xticks(range(len(keep)), [res.variant_names[i] for i in keep], rotation=35,
-                      ha="right", fontsize=6)
-        ax.set_ylabel(f"{m}{_unit(res.metric_units.get(m, ''))}", fontsize=8)
-        ax.set_xlabel("variant", fontsize=7)
-        ax.tick_params(axis="y", labelsize=7)
-    fig.suptitle("Metric distributions per variant (successful runs)", fontsize=10)
-    return _save(fig, outdir, "distributions.png")
+def _any_wind(a) -> bool:
+    return any(f.get("wind") for f in a.res.variant_factors())
 
 
-def sensitivity(a, outdir: str) -> Optional[str]:
-    """Sobol S1/ST bars (saltelli design) or a Spearman rank-correlation map, for the variant
-    with the most factors on."""
-    variant = analysis.sensitivity_variant(a)
-    if variant is None:
-        return None
-    grid = a.sensitivity[0]["grid"] if a.sensitivity else ""
-    rows = [r for r in a.sensitivity if r["variant"] == variant and r["grid"] == grid]
-    params = sorted({r["parameter"] for r in rows})
-    metrics = sorted({r["metric"] for r in rows})
-    if a.sensitivity_method == "sobol":
-        top = sorted(metrics, key=lambda m: -max(r["ST"] for r in rows if r["metric"] == m))[:6]
-        fig, axes = _grid(len(top), ncols=2, h=3.0, w=5.5)
-        for ax, m in zip(axes, top):
-            rm = {r["parameter"]: r for r in rows if r["metric"] == m}
-            x = np.arange(len(params))
-            for off, key, color in ((-0.2, "S1", "tab:blue"), (0.2, "ST", "tab:orange")):
-                val = np.array([rm[p][key] if p in rm else np.nan for p in params])
-                lo = np.array([rm[p][key + "_low"] if p in rm else np.nan for p in params])
-                hi = np.array([rm[p][key + "_high"] if p in rm else np.nan for p in params])
-                ax.bar(x + off, val, width=0.4, color=color, label=key)
-                ax.errorbar(x + off, val, yerr=[np.maximum(val - lo, 0), np.maximum(hi - val, 0)],
-                            fmt="none", ecolor="black", capsize=2, lw=0.8)
-            ax.set_xticks(x, params, rotation=30, ha="right", fontsize=7)
-            ax.set_ylabel(f"Sobol index of {m} [-]", fontsize=8)
-            ax.axhline(0, color="black", lw=0.5)
-        axes[0].legend(fontsize=7)
-        where = f", grid point {grid}" if grid else ""
-        fig.suptitle(f"Sobol indices, variant {variant}{where} (bootstrap intervals)",
-                     fontsize=10)
-        return _save(fig, outdir, "sobol.png")
-    grid = np.full((len(metrics), len(params)), np.nan)
-    for r in rows:
-        grid[metrics.index(r["metric"]), params.index(r["parameter"])] = r["rho"]
-    fig, ax = plt.subplots(figsize=(1.1 * len(params) + 4, 0.32 * len(metrics) + 2))
-    im = ax.imshow(grid, cmap="RdBu_r", vmin=-1, vmax=1, aspect="auto")
-    ax.set_xticks(range(len(params)), params, rotation=30, ha="right", fontsize=7)
-    ax.set_yticks(range(len(metrics)), metrics, fontsize=7)
-    ax.set_xlabel("varied parameter")
-    ax.set_ylabel("metric")
-    fig.colorbar(im, ax=ax, label="Spearman rank correlation rho [-]")
-    ax.set_title(f"Rank correlations, variant {variant}", fontsize=10)
-    return _save(fig, outdir, "spearman.png")
-
-
-def make_all(a, outdir: str) -> Dict[str, str]:
+def make_all(a, outdir: str):
+    """({figure key: PNG path}, {figure key: caption}) of every figure that applies."""
+    from . import figures_params, figures_stats
     figdir = os.path.join(outdir, "figures")
     os.makedirs(figdir, exist_ok=True)
-    out = {}
-    for key, fn in (("fig4_gusts", gusts), ("fig5_profile", profile),
-                    ("fig7_velocities", velocities), ("fig8_coordinates", coordinates),
-                    ("rotor_speeds", rotor_speeds),
-                    ("rotor_speed_differences", rotor_speed_differences), ("effects", effects),
-                    ("variance_shares", variance_shares), ("distributions", distributions),
-                    ("sensitivity", sensitivity)):
+    paths, captions = {}, {}
+    flights = [("fig7_velocities", velocities), ("fig8_coordinates", coordinates),
+               ("rotor_speeds", rotor_speeds),
+               ("rotor_speed_differences", rotor_speed_differences)]
+    if _any_wind(a):
+        flights = [("fig4_gusts", gusts), ("fig5_profile", profile)] + flights
+    for key, fn in flights:
+        got = fn(a, figdir)
+        if got:
+            paths[key], captions[key] = got
+    for key, (path, caption) in figures_params.make(a, figdir).items():
+        paths[key], captions[key] = path, caption
+    for key, fn in (("effects", figures_stats.effects),
+                    ("variance_shares", figures_stats.variance_shares),
+                    ("distributions", figures_stats.distributions),
+                    ("sensitivity", figures_stats.sensitivity)):
         path = fn(a, figdir)
         if path:
-            out[key] = path
-    return out
+            paths[key], captions[key] = path, STATS_CAPTIONS[key]
+    return paths, captions

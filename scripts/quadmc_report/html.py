@@ -6,14 +6,20 @@ from __future__ import annotations
 import base64
 import html as _html
 import re
-from typing import Dict
+from typing import Dict, List, Optional
 
 import numpy as np
 
 from .tables import display
 
+# max-width keeps the page inside a 1400 px window; wide tables scroll inside their own box
+# (div.t) instead of widening the page; figures scale down to the text width.
 CSS = """
-body { font-family: sans-serif; margin: 2em auto; max-width: 1150px; color: #222; }
+body { font-family: sans-serif; margin: 2em auto; max-width: 1150px; padding: 0 1em;
+       color: #222; overflow-wrap: anywhere; }
+div.t { max-width: 100%; overflow-x: auto; }
+details { margin: 0.4em 0; } summary { cursor: pointer; color: #124; }
+ul.findings li { margin: 0.3em 0; }
 h1 { border-bottom: 2px solid #444; } h2 { border-bottom: 1px solid #aaa; margin-top: 1.6em; }
 table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.85em; }
 th, td { border: 1px solid #bbb; padding: 2px 6px; text-align: left; }
@@ -39,34 +45,41 @@ def _table(header, rows) -> str:
         return f"<td{attr}>{_html.escape(display(v))}</td>"
 
     body = "".join("<tr>" + "".join(cell(v) for v in r) + "</tr>" for r in rows)
-    return f"<table><tr>{head}</tr>{body}</table>"
+    return f'<div class="t"><table><tr>{head}</tr>{body}</table></div>'
 
 
-CAPTIONS = {
-    "fig4_gusts": "Gust speed of eq (18) recomputed in Python; dashed: the engine's stored wind.",
-    "fig5_profile": "Altitude profile of the wind, eq (19).",
-    "fig7_velocities": "Body linear and angular velocities of the paper's three models.",
-    "fig8_coordinates": "Inertial coordinates and Euler angles of the paper's three models.",
-    "rotor_speeds": "Rotor speeds of the paper's three models.",
-    "rotor_speed_differences": "Rotor-speed differences from the reference: Table I integrates "
-                               "their squares.",
-    "effects": "Effects with their bootstrap intervals; red where the interval excludes 0.",
-    "variance_shares": "Share of each metric's variance explained by each term.",
-    "distributions": "Distribution of each metric per variant (successful runs).",
-    "sensitivity": "Sensitivity of the metrics to the sampled parameters.",
-}
-
-
-def _image(path: str, key: str) -> str:
+def _image(path: str, key: str, caption: str) -> str:
     with open(path, "rb") as f:
         data = base64.b64encode(f.read()).decode("ascii")
-    caption = _html.escape(CAPTIONS.get(key, key))
+    caption = _html.escape(caption)
     return (f'<figure><img alt="{_html.escape(key)}" src="data:image/png;base64,{data}">'
             f"<figcaption>{caption}</figcaption></figure>")
 
 
-def render(sections, figures: Dict[str, str]) -> str:
+def _blocks(blocks, figures: Dict[str, str], captions: Dict[str, str]) -> List[str]:
+    parts = []
+    for b in blocks:
+        if b[0] == "p" and b[1].startswith("- "):
+            items = "".join(f"<li>{_inline(x[2:])}</li>" for x in b[1].split("\n"))
+            parts.append(f'<ul class="findings">{items}</ul>')
+        elif b[0] == "p":
+            parts.append(f"<p>{_inline(b[1])}</p>")
+        elif b[0] == "h3":
+            parts.append(f"<h3>{_inline(b[1])}</h3>")
+        elif b[0] == "table":
+            parts.append(_table(b[1], b[2]))
+        elif b[0] == "img":
+            parts.append(_image(figures[b[1]], b[1], captions.get(b[1], b[1])))
+        elif b[0] == "details":
+            parts.append(f"<details><summary>{_inline(b[1])}</summary>"
+                         + "\n".join(_blocks(b[2], figures, captions)) + "</details>")
+    return parts
+
+
+def render(sections, figures: Dict[str, str], captions: Optional[Dict[str, str]] = None) -> str:
+    captions = captions or {}
     parts = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+             '<meta name="viewport" content="width=device-width, initial-scale=1">',
              f"<title>{_html.escape(sections[0][0])}</title><style>{CSS}</style></head><body>"]
     nav = " ".join(f'<a href="#s{i}">{_html.escape(t)}</a>'
                    for i, (t, _) in enumerate(sections) if i)
@@ -75,17 +88,6 @@ def render(sections, figures: Dict[str, str]) -> str:
         parts.append(f'<{tag} id="s{i}">{_html.escape(title)}</{tag}>')
         if i == 0:
             parts.append(f"<nav>{nav}</nav>")
-        for b in blocks:
-            if b[0] == "p" and b[1].startswith("- "):
-                items = "".join(f"<li>{_inline(x[2:])}</li>" for x in b[1].split("\n"))
-                parts.append(f"<ul>{items}</ul>")
-            elif b[0] == "p":
-                parts.append(f"<p>{_inline(b[1])}</p>")
-            elif b[0] == "h3":
-                parts.append(f"<h3>{_inline(b[1])}</h3>")
-            elif b[0] == "table":
-                parts.append(_table(b[1], b[2]))
-            elif b[0] == "img":
-                parts.append(_image(figures[b[1]], b[1]))
+        parts.extend(_blocks(blocks, figures, captions))
     parts.append("</body></html>")
     return "\n".join(parts)

@@ -64,12 +64,23 @@ def with_interval(x: float, lo: float, hi: float, signed: bool = False,
     """'+0.002074 [0.002074, 0.002075]' -> printed with one common precision; with a power of
     ten factored out for very large or small numbers: '(+2.0745 [2.0740, 2.0750]) x 1e-3'."""
     if not (_finite(lo) and _finite(hi)):
-        return f"{fixed(x, decimals_for([x]), signed) if _finite(x) else '-'} [{na}]"
+        return f"{single(x, signed)} [{na}]"
     e = _exponent([x, lo, hi])
     s = 10.0 ** -e
     d = decimals_for([x * s, lo * s, hi * s], (hi - lo) * s)
     body = f"{fixed(x * s, d, signed)} [{fixed(lo * s, d)}, {fixed(hi * s, d)}]"
     return body if e == 0 else f"({body}) x 1e{e}"
+
+
+def single(x: float, signed: bool = False, digits: int = VALUE_DIGITS) -> str:
+    """One number with `digits` significant digits, a power of ten factored out when large or
+    small: '+1.834e-9'."""
+    if not _finite(x):
+        return "-"
+    e = _exponent([x])
+    s = 10.0 ** -e
+    text = fixed(x * s, decimals_for([x * s], None, digits), signed)
+    return text if e == 0 else f"{text}e{e}"
 
 
 def interval_only(lo: float, hi: float, na: str = "n/a") -> str:

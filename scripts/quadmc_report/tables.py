@@ -120,6 +120,25 @@ def write_all(a, outdir: str) -> List[str]:
     if a.table1 is not None:
         written.append(write_csv(os.path.join(outdir, "table1.csv"), TABLE1_HEADER,
                                  table1_rows(a.table1)))
+    written.append(write_csv(
+        os.path.join(outdir, "failure_probabilities.csv"),
+        ["event", "variant", "events", "runs", "estimate", "clopper_pearson_low",
+         "clopper_pearson_high", "wilson_low", "wilson_high"],
+        [[r.event, r.variant, r.events, r.runs, r.estimate, r.cp_low, r.cp_high,
+          r.wilson_low, r.wilson_high] for r in a.probabilities]))
+    if a.modulations:
+        written.append(write_csv(
+            os.path.join(outdir, "parameter_effects.csv"),
+            ["metric", "term", "parameter", "kind", "eta2", "smoothed_sd", "p_value", "n"],
+            [[m.metric, m.term, m.parameter, m.kind, m.eta2, m.amplitude, m.p_value, m.n]
+             for m in a.modulations]))
+    if a.grid_cells:
+        names = list(a.grid_cells[0].point)
+        written.append(write_csv(
+            os.path.join(outdir, "grid_effects.csv"),
+            ["metric", "term"] + names + ["n_samples", "effect", "t_low", "t_high"],
+            [[c.metric, c.term] + [c.point[g] for g in names] + [c.n, c.mean, c.low, c.high]
+             for c in a.grid_cells]))
     return written
 
 

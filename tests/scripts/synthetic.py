@@ -96,9 +96,13 @@ def write(path, *, n_samples: int = 10, variants=None,
           metric_fn: Callable = default_metrics, params: Optional[Dict[str, tuple]] = None,
           failures: Optional[Dict[Tuple[int, int], Tuple[int, str]]] = None,
           trajectory_samples: Sequence[int] = (0,), study: Optional[dict] = None,
-          format_version: int = 1, seed: int = 7) -> str:
+          format_version: int = 1, seed: int = 7,
+          extra_metrics: Optional[Dict[str, str]] = None) -> str:
     """params: name -> (pointer, per-sample values). failures: (sample, variant) -> (status,
-    message); failed runs get NaN metrics."""
+    message); failed runs get NaN metrics. extra_metrics: name -> units of metrics beyond
+    METRICS that metric_fn returns (e.g. the controller's command_chatter)."""
+    names = METRICS + list(extra_metrics or {})
+    units = {**UNITS, **(extra_metrics or {})}
     variants = variants if variants is not None else factorial_variants(
         ("gyro", "centripetal", "drag", "wind"))
     params = params or {}
@@ -110,15 +114,15 @@ def write(path, *, n_samples: int = 10, variants=None,
     sample_id, variant_id = run_id // nv, run_id % nv
     status = np.zeros(n, dtype=np.int32)
     message = [""] * n
-    metrics = {m: np.zeros(n) for m in METRICS}
+    metrics = {m: np.zeros(n) for m in names}
     for r in range(n):
         s, v = int(sample_id[r]), int(variant_id[r])
         values = metric_fn(s, variants[v][1], {k: p[1][s] for k, p in params.items()}, rng)
-        for m in METRICS:
+        for m in names:
             metrics[m][r] = values.get(m, float("nan"))
         if (s, v) in failures:
             status[r], message[r] = failures[(s, v)][0], failures[(s, v)][1]
-            for m in METRICS:
+            for m in names:
                 metrics[m][r] = np.nan
     study = study if study is not None else {
         "name": "synthetic", "description": "synthetic results for the report tests",
@@ -155,9 +159,9 @@ def write(path, *, n_samples: int = 10, variants=None,
             pg[name] = np.asarray(values, dtype=float)[sample_id]
             pg[name].attrs["pointer"] = pointer
         mg = f.create_group("metrics")
-        for m in METRICS:
+        for m in names:
             mg[m] = metrics[m]
-            mg[m].attrs["units"] = UNITS[m]
+            mg[m].attrs["units"] = units[m]
             mg[m].attrs["definition"] = f"synthetic {m}"
         tg = f.create_group("trajectories")
         for s in trajectory_samples:

@@ -46,11 +46,12 @@ def factorial_report(tmp_path_factory):
 def test_every_table_and_figure_exists(factorial_report):
     outdir, out = factorial_report
     for name in ("report.html", "summary.md", "effects.csv", "variance_shares.csv",
-                 "sensitivity.csv", "failures.csv", "table1.csv", "variant_means.csv"):
+                 "sensitivity.csv", "failures.csv", "table1.csv", "variant_means.csv",
+                 "failure_probabilities.csv", "parameter_effects.csv"):
         assert (outdir / name).stat().st_size > 0, name
     for name in ("fig4_gusts", "fig5_profile", "fig7_velocities", "fig8_coordinates",
                  "rotor_speeds", "rotor_speed_differences", "effects", "variance_shares",
-                 "distributions", "sensitivity"):
+                 "distributions", "sensitivity", "effect_vs_parameters", "modulation"):
         assert name in out["figures"], name
         assert_png(out["figures"][name])
     assert (outdir / "figures" / "spearman.png").exists()
@@ -83,6 +84,11 @@ def test_html_is_self_contained(factorial_report):
     text = (outdir / "report.html").read_text()
     assert text.count("data:image/png;base64,") == len(out["figures"])
     assert "src=\"figures/" not in text and "<script" not in text
+    # Key findings come before the first figure; the per-metric tables are collapsed.
+    assert text.index("Key findings") < text.index("data:image/png")
+    assert text.count("<details>") >= 17
+    first_figure = text.index("<figure>")
+    assert text[:first_figure].count("<table>") <= 1  # only the collapsed provenance table
 
 
 def test_saltelli_design_gives_sobol_indices(tmp_path):
@@ -231,7 +237,7 @@ def test_effect_bars_plot_an_interval_that_misses_the_mean(tmp_path):
     equal in every sample up to the last bits (seen on a real file: deterministic no-wind
     variants); the bars must still be drawn."""
     from types import SimpleNamespace
-    from quadmc_report import figures
+    from quadmc_report import figures_stats as figures
     from quadmc_report import statistics as st
     mean = 14.79
     row = st.EffectRow("e_rotor1", "no_friction", "variant_vs_reference", mean,
@@ -281,38 +287,72 @@ def test_saltelli_design_repeated_over_grid_points(tmp_path):
     assert st2["w=7"] == pytest.approx(0.4424, abs=0.15) and abs(st2["w=0"]) < 1e-9
 
 
-def test_saturated_runs_are_counted_and_flagged(tmp_path):
-    """Runs above the round-off-sensitive saturation (docs/metrics.md) are counted per variant and
-    named in the key findings; a file without any gets no such line."""
-    from quadmc_report import analysis
+def test_saturated_runs_are_measured_against_the_calm_variants(tmp_path):
+    """A run is flagged when it spends more than twice as long at a voltage limit as the same
+    sample's wind-off variants (take-off); a long flight whose every run saturates only during
+    take-off is not flagged, whatever the share of the flight."""
+    from quadmc_report import control
     from quadmc_report import io as rio
 
-    def metrics(level_with_wind):
+    def metrics(level_with_wind, calm=0.008):
         def fn(sample, factors, params, rng):
             out = synthetic.default_metrics(sample, factors, params, rng)
-            out["saturation_fraction"] = level_with_wind if factors["wind"] else 0.008
+            out["saturation_fraction"] = level_with_wind if factors["wind"] else calm
             return out
         return fn
 
     path = synthetic.write(tmp_path / "sat.h5", n_samples=6, metric_fn=metrics(0.3),
                            failures={(2, 15): (1, "diverged at t = 3 s")})
     res = rio.load(path)
-    sat = analysis.saturated_runs(res)
+    sat = control.saturated_runs(res)
     wind_variants = [name for name, f in zip(res.variant_names, res.variant_factors())
                      if f["wind"]]
-    assert len(wind_variants) == 8
+    assert len(wind_variants) == 8 and sat["metric"] == "saturation_fraction"
     assert sat["of"] == 16 * 6 - 1  # the failed run is not counted
     assert sat["runs"] == 8 * 6 - 1
-    assert sat["median"] == pytest.approx(0.3)
+    assert sat["median"] == pytest.approx(0.3) and sat["baseline_median"] == pytest.approx(0.008)
     for name, (above, flown) in sat["per_variant"].items():
         assert above == (flown if name in wind_variants else 0), name
     cli.run(path, str(tmp_path / "report"), n_boot=N_BOOT)
     summary = (tmp_path / "report" / "summary.md").read_text()
-    assert ("Motors at a voltage limit for more than 1 % of the flight in 47 of 95 runs "
-            "(most runs of " + ", ".join(wind_variants) + "), for a median 30 % of it. "
-            "Flights that long at a limit can depend on round-off") in summary
+    assert ("Motors at a voltage limit beyond take-off: 47 of 95 runs (most runs of each of "
+            "the 8 variants with wind on) spend more than 2 times what the same sample's calm "
+            "(wind-off) variants spend (median 0.8 % of the flight time), a median 30 %") \
+        in summary
+    # Take-off alone: 3.4 % of a short flight in every variant (the old fixed 1 % flagged all).
+    takeoff = synthetic.write(tmp_path / "takeoff.h5", n_samples=6,
+                              metric_fn=metrics(0.0345, calm=0.034))
+    assert control.saturated_runs(rio.load(takeoff))["runs"] == 0
+    cli.run(takeoff, str(tmp_path / "takeoff"), n_boot=N_BOOT)
+    text = (tmp_path / "takeoff" / "summary.md").read_text()
+    assert "No run spends more than 2 times the calm cost at a voltage limit" in text
+    # Without any calm variant the sample's least saturated variant is the yardstick.
+    windy = [(n, f) for n, f in synthetic.factorial_variants(("gyro", "drag"))]
+    for _, f in windy:
+        f["wind"] = 1
+    only = synthetic.write(tmp_path / "windy.h5", n_samples=4, variants=windy,
+                           metric_fn=metrics(0.02))
+    sat = control.saturated_runs(rio.load(only))
+    assert sat["runs"] == 0 and "least saturated" in sat["baseline_from"]
 
-    quiet = synthetic.write(tmp_path / "quiet.h5", n_samples=6, metric_fn=metrics(0.009))
-    assert analysis.saturated_runs(rio.load(quiet))["runs"] == 0
-    cli.run(quiet, str(tmp_path / "quiet"), n_boot=N_BOOT)
-    assert "voltage limit" not in (tmp_path / "quiet" / "summary.md").read_text()
+
+def test_chatter_metrics_in_key_findings_when_the_file_has_them(tmp_path):
+    def fn(sample, factors, params, rng):
+        out = synthetic.default_metrics(sample, factors, params, rng)
+        out["command_chatter"] = 18.0 if factors["wind"] else 0.5
+        out["saturated_update_fraction"] = 0.30 if factors["wind"] else 0.004
+        return out
+
+    extra = {"command_chatter": "rad/s", "saturated_update_fraction": "1"}
+    path = synthetic.write(tmp_path / "ch.h5", n_samples=6, metric_fn=fn, extra_metrics=extra)
+    cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
+    text = (tmp_path / "rep" / "summary.md").read_text()
+    assert "Controller effort: command chatter (RMS change of the rotor-speed commands per " \
+           "control update): median 0.5 rad/s (simplified) to 18 rad/s" in text
+    assert "control updates with a motor at a voltage limit: median 0.4 % (simplified) to 30 %" \
+        in text
+    assert "(saturated_update_fraction)" in text  # the per-update metric is preferred
+    # An old file (no such metrics) gets no such line, and no error.
+    old = synthetic.write(tmp_path / "old.h5", n_samples=6)
+    cli.run(old, str(tmp_path / "old"), n_boot=N_BOOT)
+    assert "Controller effort" not in (tmp_path / "old" / "summary.md").read_text()
