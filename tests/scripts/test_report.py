@@ -200,6 +200,18 @@ def test_report_of_a_real_engine_file(tmp_path):
     b = analysis.analyse(rio.load(str(rerun)), n_boot=N_BOOT)
     assert b.e_rotor_check is not None and b.e_rotor_check["max_rel_diff"] < 1e-9, \
         b.e_rotor_check
+    # The stored inertial velocity is the body velocity rotated by the stored angles
+    # (MODEL.md eq 2, recomputed here), and the angle columns are named.
+    import h5py
+    from quadmc_report import figures
+    with h5py.File(rerun) as f:
+        g = f["trajectories/sample_0"]
+        for name in g:
+            sig = {k: g[name][k][()] for k in ("velocity_body", "euler", "velocity_inertial")}
+            assert [c.decode() if isinstance(c, bytes) else c
+                    for c in g[name]["euler"].attrs["columns"]] == ["roll", "pitch", "yaw"]
+            mine = figures.inertial_velocity({k: sig[k] for k in ("velocity_body", "euler")})
+            assert np.max(np.abs(mine - sig["velocity_inertial"])) < 1e-12, name
 
 
 @pytest.mark.skipif(not os.access(CHROMIUM, os.X_OK), reason="chromium not installed")
@@ -218,6 +230,29 @@ def test_html_renders_in_headless_chromium(factorial_report, tmp_path):
     assert float(img.std()) > 0.05  # text, tables and plots, not a blank page
     colours = np.unique((img.reshape(-1, 3) * 255).astype(np.uint8), axis=0)
     assert len(colours) > 50  # anti-aliased figures, not only black text on white
+
+
+@pytest.mark.skipif(not os.access(CHROMIUM, os.X_OK), reason="chromium not installed")
+def test_html_fits_a_1400_px_window(factorial_report, tmp_path):
+    """No horizontal overflow at 1400 px: the page's scroll width, measured by Chromium on a
+    copy of the report with one line of script added (the report itself has none)."""
+    outdir, _ = factorial_report
+    probe = tmp_path / "probe.html"
+    text = (outdir / "report.html").read_text()
+    probe.write_text(text.replace("</body>", "<script>document.title = 'W' + "
+                                  "document.documentElement.scrollWidth + 'H' + "
+                                  "document.documentElement.scrollHeight;</script></body>"))
+    cmd = [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
+           "--disable-background-networking", "--disable-component-update", "--disable-sync",
+           f"--user-data-dir={tmp_path / 'profile'}", "--window-size=1400,1000", "--dump-dom",
+           f"file://{probe}"]
+    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=180).stdout
+    import re
+    m = re.search(r"<title>W(\d+)H(\d+)</title>", dom)
+    assert m, "chromium did not run the probe"
+    width, height = int(m.group(1)), int(m.group(2))
+    assert width <= 1400, f"page is {width} px wide at a 1400 px window"
+    assert height > 2000  # figures laid out, not an empty page
 
 
 def test_cli_runs_from_a_directory_with_stdlib_named_files(tmp_path):
@@ -356,3 +391,175 @@ def test_chatter_metrics_in_key_findings_when_the_file_has_them(tmp_path):
     old = synthetic.write(tmp_path / "old.h5", n_samples=6)
     cli.run(old, str(tmp_path / "old"), n_boot=N_BOOT)
     assert "Controller effort" not in (tmp_path / "old" / "summary.md").read_text()
+
+
+def _grid_study(n_random):
+    return {"name": "my-grid", "description": "a grid of my own",
+            "base": {"scenario": {"duration": 25.0}},
+            "parameters": [{"name": "peak", "pointer": "/wind/gusts/1/peak",
+                            "grid": [1.0, 3.0, 5.0]},
+                           {"name": "wind_direction", "pointer": "/wind/direction",
+                            "grid": [0.0, 1.5707963267948966, 3.141592653589793]},
+                           {"name": "mass", "pointer": "/vehicle/mass",
+                            "normal": {"mean": 1.0, "sd": 0.05}}],
+            "sampling": {"design": "random", "samples": n_random},
+            "factors": {"variants": {"simplified": {}, "wind_only": {"wind": 1}},
+                        "reference": "simplified"}}
+
+
+def test_grid_effects_are_per_point_with_t_intervals_over_its_samples(tmp_path):
+    """Paired effect per grid point: the mean over the point's random samples and a Student t
+    interval over them, checked against pandas + scipy on the file's own numbers."""
+    pd = pytest.importorskip("pandas")
+    from scipy import stats as sps
+    from quadmc_report.frame import read_frame
+    n_random, peaks, dirs = 5, [1.0, 3.0, 5.0], [0.0, np.pi / 2, np.pi]
+    rng = np.random.Generator(np.random.PCG64(4))
+    grid = [(p, d) for p in peaks for d in dirs]
+    S = len(grid) * n_random
+    peak = np.array([grid[s // n_random][0] for s in range(S)])
+    direction = np.array([grid[s // n_random][1] for s in range(S)])
+    mass = rng.normal(1.0, 0.05, S)
+
+    def fn(sample, factors, params, rng):
+        out = synthetic.default_metrics(sample, factors, params, rng)
+        out["energy_J"] = 100 * params["mass"] + factors["wind"] * (
+            params["peak"] * np.cos(params["wind_direction"]) + 0.2 * rng.standard_normal())
+        return out
+
+    variants = [("simplified", {t: 0 for t in synthetic.TOGGLES}),
+                ("wind_only", {**{t: 0 for t in synthetic.TOGGLES}, "wind": 1})]
+    path = synthetic.write(tmp_path / "g.h5", n_samples=S, variants=variants, metric_fn=fn,
+                           study=_grid_study(n_random),
+                           params={"peak": ("/wind/gusts/1/peak", peak),
+                                   "wind_direction": ("/wind/direction", direction),
+                                   "mass": ("/vehicle/mass", mass)})
+    out = cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
+    rows = [r for r in read_csv(tmp_path / "rep" / "grid_effects.csv")
+            if r["metric"] == "energy_J"]
+    assert len(rows) == 9 and {int(r["n_samples"]) for r in rows} == {n_random}
+    df = read_frame(path)
+    wide = df.pivot(index="sample_id", columns="variant", values="energy_J")
+    d = (wide["wind_only"] - wide["simplified"]).to_numpy()
+    for r in rows:
+        sel = (np.isclose(peak, float(r["peak"])) &
+               np.isclose(direction, float(r["wind_direction"]), atol=1e-4))
+        x = d[sel]
+        lo, hi = sps.t.interval(0.95, x.size - 1, loc=x.mean(), scale=sps.sem(x))
+        assert float(r["effect"]) == pytest.approx(x.mean(), rel=1e-9)
+        assert (float(r["t_low"]), float(r["t_high"])) == pytest.approx((lo, hi), rel=1e-9)
+    assert "grid_effects" in out["figures"] and "modulation" in out["figures"]
+    mods = [r for r in read_csv(tmp_path / "rep" / "parameter_effects.csv")
+            if r["metric"] == "energy_J"]
+    kinds = {r["parameter"]: r["kind"] for r in mods}
+    assert kinds == {"peak": "grid", "wind_direction": "grid", "mass": "continuous"}
+    # The effect peak*cos(direction) follows the direction most (cos: 1, 0, -1) and the mass
+    # not at all (it cancels in the paired difference).
+    assert mods[0]["parameter"] == "wind_direction" and float(mods[0]["p_value"]) < 0.01
+    assert float(next(r for r in mods if r["parameter"] == "mass")["eta2"]) < 0.2
+    html = (tmp_path / "rep" / "report.html").read_text()
+    assert "<h1" in html and "my-grid: quadmc report" in html and "a grid of my own" in html
+
+
+def test_study_without_the_papers_variants_gets_no_paper_sections(tmp_path):
+    variants = [("simplified", {t: 0 for t in synthetic.TOGGLES}),
+                ("drag", {**{t: 0 for t in synthetic.TOGGLES}, "drag": 1})]
+    study = {"name": "drag-only", "description": "drag on and off, no wind",
+             "base": {"scenario": {"duration": 25.0}},
+             "sampling": {"design": "random", "samples": 6},
+             "factors": {"variants": {"simplified": {}, "drag": {"drag": 1}},
+                         "reference": "simplified"}}
+    path = synthetic.write(tmp_path / "d.h5", n_samples=6, variants=variants, study=study)
+    out = cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
+    titles = [t for t, _ in __import__("quadmc_report.summary").summary.build(
+        out["analysis"], out["figures"])]
+    assert titles[0] == "drag-only: quadmc report" and titles[1] == "Key findings"
+    assert not any("Table I" in t or "Wind" in t for t in titles)
+    assert "fig4_gusts" not in out["figures"] and "fig5_profile" not in out["figures"]
+    assert not (tmp_path / "rep" / "table1.csv").exists()
+    caption = out["captions"]["fig7_velocities"]
+    assert caption.startswith("2 variant(s) of sample 0: simplified, drag")
+    assert "desired velocity" in caption  # Fig. 7 draws it beside the inertial velocity
+
+
+def test_choice_parameter_is_a_category_and_direction_is_circular(tmp_path):
+    """A choice of profile exponents enters as categories (its eta^2 is the correlation ratio
+    of the per-sample effect over the chosen values); a uniform wind direction on the whole
+    circle is smoothed on the circle."""
+    pd = pytest.importorskip("pandas")
+    n = 60
+    rng = np.random.Generator(np.random.PCG64(6))
+    choice = rng.integers(0, 3, n).astype(float)  # index of the choice
+    direction = rng.uniform(-np.pi, np.pi, n)
+    study = {"name": "c", "base": {"scenario": {"duration": 25.0}},
+             "parameters": [{"name": "terrain", "pointer": "/wind/profile_exponent",
+                             "choice": {"values": ["sea", "town", "city"]}},
+                            {"name": "wind_direction", "pointer": "/wind/direction",
+                             "uniform": {"lower": -np.pi, "upper": np.pi}}],
+             "sampling": {"design": "random", "samples": n},
+             "factors": {"variants": {"simplified": {}, "wind_only": {"wind": 1}}}}
+
+    def fn(sample, factors, params, rng):
+        out = synthetic.default_metrics(sample, factors, params, rng)
+        # non-monotone in the index: sea 0, town 2, city 1
+        out["max_tilt_deg"] = 3 + factors["wind"] * ([0.0, 2.0, 1.0][int(params["terrain"])]
+                                                     + 0.3 * rng.standard_normal())
+        out["energy_J"] = 50 + factors["wind"] * (np.cos(params["wind_direction"])
+                                                  + 0.1 * rng.standard_normal())
+        return out
+
+    variants = [("simplified", {t: 0 for t in synthetic.TOGGLES}),
+                ("wind_only", {**{t: 0 for t in synthetic.TOGGLES}, "wind": 1})]
+    path = synthetic.write(tmp_path / "c.h5", n_samples=n, variants=variants, metric_fn=fn,
+                           study=study, trajectory_samples=(),
+                           params={"terrain": ("/wind/profile_exponent", choice),
+                                   "wind_direction": ("/wind/direction", direction)})
+    cli.run(path, str(tmp_path / "rep"), n_boot=N_BOOT)
+    mods = read_csv(tmp_path / "rep" / "parameter_effects.csv")
+    tilt = {r["parameter"]: r for r in mods if r["metric"] == "max_tilt_deg"}
+    assert tilt["terrain"]["kind"] == "choice" and tilt["wind_direction"]["kind"] == "circular"
+    from quadmc_report.frame import read_frame
+    df = read_frame(path)
+    wide = df.pivot(index="sample_id", columns="variant", values="max_tilt_deg")
+    d = wide["wind_only"] - wide["simplified"]
+    terrain = df[df.variant == "simplified"].set_index("sample_id")["terrain"]
+    means = d.groupby(terrain).transform("mean")
+    eta_ref = float(((means - d.mean()) ** 2).sum() / ((d - d.mean()) ** 2).sum())
+    assert float(tilt["terrain"]["eta2"]) == pytest.approx(eta_ref, rel=1e-9)
+    assert set(terrain.cat.categories) == {"sea", "town", "city"}
+    energy = [r for r in mods if r["metric"] == "energy_J"]
+    # cos(direction) carries 0.5 / 0.51 of the effect's variance; the kernel keeps
+    # exp(-h^2) = 0.76 of it (test_report_stats.py): eta^2 about 0.75.
+    assert energy[0]["parameter"] == "wind_direction" and float(energy[0]["eta2"]) > 0.65
+
+
+def test_fail_if_threshold_gives_binomial_probabilities(tmp_path):
+    from scipy import stats as sps
+    path = synthetic.write(tmp_path / "t.h5", n_samples=12,
+                           failures={(4, 3): (1, "diverged at t = 12.3 s")})
+    r = run_cli(path, "-o", tmp_path / "rep", "--bootstrap", N_BOOT, "--fail-if",
+                "max_tilt_deg > 3.5")
+    assert r.returncode == 0, r.stderr
+    rows = read_csv(tmp_path / "rep" / "failure_probabilities.csv")
+    import h5py
+    with h5py.File(path) as f:
+        tilt, variant, status = (f["metrics/max_tilt_deg"][:], f["runs/variant_id"][:],
+                                 f["runs/status"][:])
+    for row in rows:
+        v = [i for i, (n, _) in enumerate(synthetic.factorial_variants(
+            ("gyro", "centripetal", "drag", "wind"))) if n == row["variant"]][0]
+        mine = variant == v
+        if row["event"] == "failed (status not ok)":
+            k, n = int(np.sum(mine & (status != 0))), int(mine.sum())
+        else:
+            ok = mine & (status == 0)
+            k, n = int(np.sum(tilt[ok] > 3.5)), int(ok.sum())
+        assert (int(row["events"]), int(row["runs"])) == (k, n)
+        ci = sps.binomtest(k, n).proportion_ci(method="exact")
+        assert float(row["clopper_pearson_low"]) == pytest.approx(ci.low, abs=1e-9)
+        assert float(row["clopper_pearson_high"]) == pytest.approx(ci.high, abs=1e-9)
+    summary = (tmp_path / "rep" / "summary.md").read_text()
+    assert "P(max_tilt_deg > 3.5)" in summary and "P(failed (status not ok)): 1 of 192" in summary
+    bad = run_cli(path, "-o", tmp_path / "bad", "--fail-if", "tilt > 3")
+    assert bad.returncode == 2 and "no metric 'tilt'" in bad.stderr
+    assert not (tmp_path / "bad").exists()
