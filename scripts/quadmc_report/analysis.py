@@ -86,6 +86,13 @@ def _saltelli_blocks(res, samples, p, names):
     return st.SaltelliLayout(layout.n_base, order, layout.interleaved), blocks
 
 
+def _ordered(res, name) -> bool:
+    """False for a choice whose values are not numbers (its stored number is an index)."""
+    values = res.choices(name)
+    return values is None or all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                 for v in values)
+
+
 def _sensitivity(res, pairing, level, n_boot, seed, notes):
     if not res.params:
         return None, []
@@ -121,6 +128,8 @@ def _sensitivity(res, pairing, level, n_boot, seed, notes):
                                      **{key: float(val[i]) for key, val in out.items()}})
             else:
                 for col, pname in enumerate(names):
+                    if not _ordered(res, pname):
+                        continue  # a choice of strings or objects: a category, not a rank
                     rho, pv, lo, hi, n = st.spearman_with_ci(p[:, col], y, level)
                     if not np.isfinite(rho):
                         continue
