@@ -563,3 +563,34 @@ def test_fail_if_threshold_gives_binomial_probabilities(tmp_path):
     bad = run_cli(path, "-o", tmp_path / "bad", "--fail-if", "tilt > 3")
     assert bad.returncode == 2 and "no metric 'tilt'" in bad.stderr
     assert not (tmp_path / "bad").exists()
+
+
+@pytest.mark.parametrize("study,kinds", [
+    ("grid.json", {"gust0_peak": "grid", "wind_direction": "grid", "mass": "continuous"}),
+    ("dispersed.json", {"gust0_peak": "continuous", "wind_direction": "circular",
+                        "profile_exponent": "choice", "mass": "continuous"})])
+def test_report_of_the_test_studies_flown_by_the_engine(tmp_path, study, kinds):
+    """tests/data/report: a grid study and a dispersed study flown by the real engine get
+    effects against their parameters treated by kind, and no take-off-only saturation flag."""
+    binary = os.environ.get("QUADMC_BIN", os.path.join(ROOT, "build", "release", "bin", "quadmc"))
+    if not os.access(binary, os.X_OK):
+        pytest.skip(f"engine binary {binary} not built (set QUADMC_BIN or run scripts/test)")
+    h5 = tmp_path / "r.h5"
+    r = subprocess.run([binary, "run", os.path.join(ROOT, "tests", "data", "report", study),
+                        "-o", str(h5), "--progress", "none", "--threads", "1"],
+                       capture_output=True, text=True, timeout=600)
+    assert h5.exists(), r.stderr
+    out = cli.run(str(h5), str(tmp_path / "rep"), n_boot=N_BOOT)
+    mods = read_csv(tmp_path / "rep" / "parameter_effects.csv")
+    assert {r["parameter"]: r["kind"] for r in mods} == kinds
+    a = out["analysis"]
+    if study == "grid.json":
+        cells = [c for c in a.grid_cells if c.metric == "max_tilt_deg" and c.term == "wind_only"]
+        assert len(cells) == 12 and {c.n for c in cells} == {6}
+        assert all(c.low <= c.mean <= c.high for c in cells)
+        assert "grid_effects" in out["figures"]
+    else:
+        assert "effect_vs_parameters" in out["figures"]
+    summary = (tmp_path / "rep" / "summary.md").read_text()
+    assert "No run spends more than 2 times the calm cost at a voltage limit" in summary
+    assert "black dashed: the desired velocity" in out["captions"]["fig7_velocities"]
