@@ -225,6 +225,16 @@ HEADLINE_METRICS = ("rms_velocity_error", "final_position_error", "max_tilt_deg"
                     "saturated_update_fraction")
 
 
+def grid_strata(res: "rio.Results", pairing) -> Optional[np.ndarray]:
+    """The grid point of each kept sample (an integer label), or None without grid parameters."""
+    infos = [p for p in parameters.param_infos(res, pairing) if p.kind == "grid"]
+    if not infos or not pairing.samples.size:
+        return None
+    keys = list(zip(*(p.labels for p in infos)))
+    index = {k: i for i, k in enumerate(dict.fromkeys(keys))}
+    return np.array([index[k] for k in keys], dtype=np.int64)
+
+
 def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = st.DEFAULT_SEED,
             level: float = st.DEFAULT_LEVEL,
             thresholds: Sequence["probability.Threshold"] = ()) -> Analysis:
@@ -237,12 +247,17 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
                      "effects are reported as each variant minus the reference variant "
                      f"({res.variant_names[reference] if reference is not None else 'none'}), "
                      "paired by sample.")
+    strata = grid_strata(res, pairing)
+    if strata is not None:
+        notes.append("Grid study: the effect intervals resample the random samples within each "
+                     "grid point (stratified bootstrap); grid points are fixed settings, never "
+                     "resampled. With one sample per grid point there is no interval.")
     effects, shares, used = [], {}, {}
     for metric in sorted(res.metrics):
         y = pairing.table(res, res.metrics[metric])
         rows, sh, n = st.factor_effects(y, design, reference, metric,
                                         res.metric_units.get(metric, ""), res.variant_names,
-                                        n_boot, seed, level)
+                                        n_boot, seed, level, strata)
         used[metric] = n
         if n == 0:
             notes.append(f"Metric {metric}: no sample has finite values in every variant; "

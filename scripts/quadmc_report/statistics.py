@@ -72,26 +72,52 @@ def percentile_ci(boot: np.ndarray, level: float) -> Tuple[np.ndarray, np.ndarra
 MIN_SAMPLES_FOR_CI = 5
 
 
+def stratified_indices(strata: np.ndarray, n_boot: int, seed: int) -> np.ndarray:
+    """Resampling indices (n_boot x n) that draw, within each stratum, as many rows as it has
+    from its own rows only (grid points are fixed settings: only their random samples vary)."""
+    strata = np.asarray(strata)
+    rng = np.random.Generator(np.random.PCG64(seed))
+    out = np.empty((n_boot, strata.size), dtype=np.int64)
+    for g in np.unique(strata):
+        rows = np.flatnonzero(strata == g)
+        out[:, rows] = rows[rng.integers(0, rows.size, size=(n_boot, rows.size))]
+    return out
+
+
 def mean_with_ci(values: np.ndarray, n_boot: int = DEFAULT_BOOTSTRAP, seed: int = DEFAULT_SEED,
-                 level: float = DEFAULT_LEVEL):
+                 level: float = DEFAULT_LEVEL, strata: Optional[np.ndarray] = None):
     """Mean over rows of a (samples x terms) array, percentile bootstrap CI over samples, and the
     two-sided one-sample t-test p-value of mean == 0. With fewer than MIN_SAMPLES_FOR_CI rows the
-    interval and p-value are NaN."""
+    interval and p-value are NaN.
+
+    strata (one label per row, e.g. the grid point): the bootstrap resamples within each stratum
+    and the t statistic uses the stratified standard error (sum over strata of
+    (n_g/N)^2 s_g^2/n_g, N - G degrees of freedom); a stratum with a single row has no
+    within-stratum variation to measure, so then there is no interval either."""
     values = np.asarray(values, dtype=float)
     if values.ndim == 1:
         values = values[:, None]
     n = values.shape[0]
     mean = values.mean(axis=0) if n else np.full(values.shape[1], np.nan)
+    nan = np.full(values.shape[1], np.nan)
     if n < MIN_SAMPLES_FOR_CI:
-        nan = np.full(values.shape[1], np.nan)
         return mean, nan, nan.copy(), nan.copy()
-    idx = bootstrap_indices(n, n_boot, seed)
+    if strata is not None:
+        labels, counts = np.unique(np.asarray(strata), return_counts=True)
+        if counts.min() < 2:
+            return mean, nan, nan.copy(), nan.copy()
+        idx = stratified_indices(np.asarray(strata), n_boot, seed)
+        var = sum((c / n) ** 2 * values[np.asarray(strata) == g].var(axis=0, ddof=1) / c
+                  for g, c in zip(labels, counts))
+        se, df = np.sqrt(var), n - labels.size
+    else:
+        idx = bootstrap_indices(n, n_boot, seed)
+        se, df = values.std(axis=0, ddof=1) / np.sqrt(n), n - 1
     boot = values[idx].mean(axis=1)
     lo, hi = percentile_ci(boot, level)
-    sd = values.std(axis=0, ddof=1)
     with np.errstate(divide="ignore", invalid="ignore"):
-        t = mean / (sd / np.sqrt(n))
-    p = np.where(sd > 0, 2.0 * sps.t.sf(np.abs(t), df=n - 1), np.where(mean == 0, 1.0, 0.0))
+        t = mean / se
+    p = np.where(se > 0, 2.0 * sps.t.sf(np.abs(t), df=df), np.where(mean == 0, 1.0, 0.0))
     return mean, lo, hi, p
 
 
@@ -207,21 +233,19 @@ class EffectRow:
         return bool(np.isfinite(self.ci_low) and (self.ci_low > 0 or self.ci_high < 0))
 
 
-def _usable(y: np.ndarray) -> np.ndarray:
-    """Rows of a (samples x variants) table with every entry finite."""
-    return y[np.all(np.isfinite(y), axis=1)]
-
-
 def factor_effects(y_table: np.ndarray, design: Design, reference: Optional[int], metric: str,
                    units: str = "", variant_names: Sequence[str] = (),
                    n_boot: int = DEFAULT_BOOTSTRAP, seed: int = DEFAULT_SEED,
-                   level: float = DEFAULT_LEVEL) -> Tuple[List[EffectRow], Dict[str, float], int]:
+                   level: float = DEFAULT_LEVEL, strata: Optional[np.ndarray] = None
+                   ) -> Tuple[List[EffectRow], Dict[str, float], int]:
     """Effect rows (sorted by influence) and variance shares of one metric.
 
     Full factorial: main effects and 2-factor interactions from the contrasts. Otherwise: each
     variant minus the reference variant, paired by sample.
     """
-    y = _usable(y_table)
+    finite = np.all(np.isfinite(y_table), axis=1)
+    y = y_table[finite]
+    strata = None if strata is None else np.asarray(strata)[finite]
     n = y.shape[0]
     rows: List[EffectRow] = []
     if n == 0:
@@ -229,7 +253,7 @@ def factor_effects(y_table: np.ndarray, design: Design, reference: Optional[int]
     if design.full_factorial:
         terms = design.terms(max_order=2)
         eff = per_sample_effects(y, design, terms)
-        mean, lo, hi, p = mean_with_ci(eff, n_boot, seed, level)
+        mean, lo, hi, p = mean_with_ci(eff, n_boot, seed, level, strata)
         shares = factorial_anova(y, design)
         for j, t in enumerate(terms):
             name = design.term_name(t)
@@ -241,7 +265,7 @@ def factor_effects(y_table: np.ndarray, design: Design, reference: Optional[int]
         if reference is not None:
             others = [v for v in range(y.shape[1]) if v != reference]
             diffs = y[:, others] - y[:, [reference]]
-            mean, lo, hi, p = mean_with_ci(diffs, n_boot, seed, level)
+            mean, lo, hi, p = mean_with_ci(diffs, n_boot, seed, level, strata)
             for j, v in enumerate(others):
                 name = variant_names[v] if v < len(variant_names) else f"variant_{v}"
                 rows.append(EffectRow(metric, name, "variant_vs_reference", float(mean[j]),

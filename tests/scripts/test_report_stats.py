@@ -117,3 +117,30 @@ def test_linear_smoother_follows_a_trend_and_ignores_noise():
     eta, amp, p = parameters.eta_squared(parameters.linear_smoother(x), d)
     assert eta == pytest.approx(np.var(2 * x) / np.var(d), abs=0.03) and p < 0.01
     assert amp == pytest.approx(np.std(2 * x), rel=0.05)
+
+
+def test_grid_points_are_strata_of_the_bootstrap_not_random_draws():
+    """Over a grid, the interval of the overall mean effect reflects only the random samples
+    within each point: the stratified bootstrap never moves a row to another point, its interval
+    matches the stratified normal interval, and it is much narrower than an (incorrect) plain
+    bootstrap that treats the grid points' spread as sampling noise."""
+    from quadmc_report import statistics as st
+    rng = np.random.Generator(np.random.PCG64(12))
+    points, per = 6, 8
+    strata = np.repeat(np.arange(points), per)
+    d = 10.0 * strata + rng.normal(0, 0.5, strata.size)  # grid points far apart
+    idx = st.stratified_indices(strata, 300, 1)
+    assert np.array_equal(strata[idx], np.broadcast_to(strata, idx.shape))
+    mean, lo, hi, p = st.mean_with_ci(d, 4000, 2, 0.95, strata)
+    se = np.sqrt(sum((per / d.size) ** 2 * d[strata == g].var(ddof=1) / per
+                     for g in range(points)))
+    z = sps.norm.ppf(0.975)
+    assert (lo[0], hi[0]) == pytest.approx((mean[0] - z * se, mean[0] + z * se), abs=0.25 * se)
+    plain = st.mean_with_ci(d, 4000, 2, 0.95)
+    assert (hi - lo)[0] < 0.1 * (plain[2] - plain[1])[0]
+    t = mean[0] / se
+    assert p[0] == pytest.approx(2 * sps.t.sf(abs(t), d.size - points), rel=1e-9)
+    # One sample per grid point: nothing varies within a point, so there is no interval.
+    one = st.mean_with_ci(d[::per], 500, 2, 0.95, strata[::per])
+    assert np.isnan(one[1][0]) and np.isnan(one[3][0]) and one[0][0] == pytest.approx(
+        d[::per].mean())
