@@ -41,6 +41,7 @@ class Analysis:
     param_infos: List["parameters.ParamInfo"] = field(default_factory=list)
     probabilities: List["probability.ProbabilityRow"] = field(default_factory=list)
     thresholds: List["probability.Threshold"] = field(default_factory=list)
+    strata: Optional[np.ndarray] = None  # grid point of each kept sample (grid studies)
 
 
 def _per_sample_params(res: "rio.Results"):
@@ -279,5 +280,6 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
     a.modulations, a.grid_cells, a.param_infos = parameters.analyse(
         a, [m for m in res.metrics if m in HEADLINE_METRICS], level)
     a.thresholds = list(thresholds)
+    a.strata = strata
     a.probabilities = probability.by_variant(res, a.thresholds, level)
     return a

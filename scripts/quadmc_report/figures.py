@@ -301,4 +301,6 @@ def make_all(a, outdir: str):
         path = fn(a, figdir)
         if path:
             paths[key], captions[key] = path, STATS_CAPTIONS[key]
+    if "effects" in captions and a.strata is not None:
+        captions["effects"] += " Grid study: the bootstrap resamples within each grid point."
     return paths, captions

@@ -24,10 +24,19 @@ def _ci(lo, hi) -> str:
     return numbers.interval_only(lo, hi, na=f"n/a (< {st.MIN_SAMPLES_FOR_CI} samples)")
 
 
-def effect_text(e) -> str:
+def no_interval_reason(a) -> str:
+    """Why an effect has no interval: too few samples, or one sample per grid point."""
+    strata = getattr(a, "strata", None)
+    if strata is not None and strata.size and np.bincount(strata).min() < 2 and \
+            a.pairing.samples.size >= st.MIN_SAMPLES_FOR_CI:
+        return "n/a: one sample per grid point"
+    return f"n/a: < {st.MIN_SAMPLES_FOR_CI} samples"
+
+
+def effect_text(e, a=None) -> str:
     """'+0.0020745 [0.0020740, 0.0020750]': the estimate inside its interval, one precision."""
-    return numbers.with_interval(e.effect, e.ci_low, e.ci_high, signed=True,
-                                 na=f"n/a: < {st.MIN_SAMPLES_FOR_CI} samples")
+    na = no_interval_reason(a) if a is not None else f"n/a: < {st.MIN_SAMPLES_FOR_CI} samples"
+    return numbers.with_interval(e.effect, e.ci_low, e.ci_high, signed=True, na=na)
 
 
 def runs(a) -> list:
@@ -141,7 +150,7 @@ def effects(a) -> list:
     for e in a.effects:
         by_metric.setdefault(e.metric, []).append(e)
     level = a.settings["level"]
-    top = [[m, rows[0].term, effect_text(rows[0]), 100 * rows[0].share, rows[0].units]
+    top = [[m, rows[0].term, effect_text(rows[0], a), 100 * rows[0].share, rows[0].units]
            for m, rows in by_metric.items()]
     top.sort(key=lambda r: -np.nan_to_num(r[3]))
     blocks = [("details", f"Most influential term of each of the {len(top)} metrics",
@@ -152,7 +161,7 @@ def effects(a) -> list:
                                   f"{rows[0].n_samples} samples",
                        [("table", ["term", "kind", f"effect [{level:.0%} interval]", "p",
                                    "share %"],
-                         [[e.term, e.kind, effect_text(e), e.p_value, 100 * e.share]
+                         [[e.term, e.kind, effect_text(e, a), e.p_value, 100 * e.share]
                           for e in rows])]))
     return blocks
 

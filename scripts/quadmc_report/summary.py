@@ -87,7 +87,7 @@ def _findings(a) -> list:
         parts = []
         for e in by_metric[m][:2]:
             share = f", {100 * e.share:.0f} % of its variance" if np.isfinite(e.share) else ""
-            parts.append(f"{e.term} {sections.effect_text(e)} {e.units}{share}")
+            parts.append(f"{e.term} {sections.effect_text(e, a)} {e.units}{share}")
         top = mods.get((m, by_metric[m][0].term))
         if top is not None and top.p_value < 0.05 and top.eta2 >= 0.1:
             parts.append(f"the {by_metric[m][0].term} effect varies most with {top.parameter} "
