@@ -13,7 +13,6 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from . import analysis  # noqa: E402
 from . import paper  # noqa: E402
 from . import wind  # noqa: E402
 from .figures_common import save as _save, unit as _unit, variant_style  # noqa: E402

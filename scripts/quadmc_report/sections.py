@@ -257,7 +257,8 @@ def failure_probabilities(a) -> list:
         return [("p", f"No run failed: per variant 0 of {n} or more runs, so the failure "
                       f"probability of a run is below {100 * hi:.2g} % (upper end of the "
                       f"{a.settings['level']:.0%} Clopper-Pearson interval). Name a threshold "
-                      "with `--fail-if \"max_tilt_deg > 20\"` for the probability of exceeding it.")]
+                      "with `--fail-if \"max_tilt_deg > 20\"` for the probability of exceeding "
+                      "it.")]
     level = a.settings["level"]
     body = [[r.event, r.variant, f"{r.events} / {r.runs}",
              numbers.with_interval(r.estimate, r.cp_low, r.cp_high)] for r in rows]

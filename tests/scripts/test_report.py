@@ -410,7 +410,7 @@ def _grid_study(n_random):
 def test_grid_effects_are_per_point_with_t_intervals_over_its_samples(tmp_path):
     """Paired effect per grid point: the mean over the point's random samples and a Student t
     interval over them, checked against pandas + scipy on the file's own numbers."""
-    pd = pytest.importorskip("pandas")
+    pytest.importorskip("pandas")
     from scipy import stats as sps
     from quadmc_report.frame import read_frame
     n_random, peaks, dirs = 5, [1.0, 3.0, 5.0], [0.0, np.pi / 2, np.pi]
@@ -486,7 +486,7 @@ def test_choice_parameter_is_a_category_and_direction_is_circular(tmp_path):
     """A choice of profile exponents enters as categories (its eta^2 is the correlation ratio
     of the per-sample effect over the chosen values); a uniform wind direction on the whole
     circle is smoothed on the circle."""
-    pd = pytest.importorskip("pandas")
+    pytest.importorskip("pandas")
     n = 60
     rng = np.random.Generator(np.random.PCG64(6))
     choice = rng.integers(0, 3, n).astype(float)  # index of the choice
