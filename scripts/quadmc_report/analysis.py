@@ -41,6 +41,7 @@ class Analysis:
     param_infos: List["parameters.ParamInfo"] = field(default_factory=list)
     probabilities: List["probability.ProbabilityRow"] = field(default_factory=list)
     thresholds: List["probability.Threshold"] = field(default_factory=list)
+    strata: Optional[np.ndarray] = None  # grid point of each kept sample (grid studies)
 
 
 def _per_sample_params(res: "rio.Results"):
@@ -86,6 +87,13 @@ def _saltelli_blocks(res, samples, p, names):
     return st.SaltelliLayout(layout.n_base, order, layout.interleaved), blocks
 
 
+def _ordered(res, name) -> bool:
+    """False for a choice whose values are not numbers (its stored number is an index)."""
+    values = res.choices(name)
+    return values is None or all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                 for v in values)
+
+
 def _sensitivity(res, pairing, level, n_boot, seed, notes):
     if not res.params:
         return None, []
@@ -121,6 +129,8 @@ def _sensitivity(res, pairing, level, n_boot, seed, notes):
                                      **{key: float(val[i]) for key, val in out.items()}})
             else:
                 for col, pname in enumerate(names):
+                    if not _ordered(res, pname):
+                        continue  # a choice of strings or objects: a category, not a rank
                     rho, pv, lo, hi, n = st.spearman_with_ci(p[:, col], y, level)
                     if not np.isfinite(rho):
                         continue
@@ -216,6 +226,16 @@ HEADLINE_METRICS = ("rms_velocity_error", "final_position_error", "max_tilt_deg"
                     "saturated_update_fraction")
 
 
+def grid_strata(res: "rio.Results", pairing) -> Optional[np.ndarray]:
+    """The grid point of each kept sample (an integer label), or None without grid parameters."""
+    infos = [p for p in parameters.param_infos(res, pairing) if p.kind == "grid"]
+    if not infos or not pairing.samples.size:
+        return None
+    keys = list(zip(*(p.labels for p in infos)))
+    index = {k: i for i, k in enumerate(dict.fromkeys(keys))}
+    return np.array([index[k] for k in keys], dtype=np.int64)
+
+
 def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = st.DEFAULT_SEED,
             level: float = st.DEFAULT_LEVEL,
             thresholds: Sequence["probability.Threshold"] = ()) -> Analysis:
@@ -228,12 +248,17 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
                      "effects are reported as each variant minus the reference variant "
                      f"({res.variant_names[reference] if reference is not None else 'none'}), "
                      "paired by sample.")
+    strata = grid_strata(res, pairing)
+    if strata is not None:
+        notes.append("Grid study: the effect intervals resample the random samples within each "
+                     "grid point (stratified bootstrap); grid points are fixed settings, never "
+                     "resampled. With one sample per grid point there is no interval.")
     effects, shares, used = [], {}, {}
     for metric in sorted(res.metrics):
         y = pairing.table(res, res.metrics[metric])
         rows, sh, n = st.factor_effects(y, design, reference, metric,
                                         res.metric_units.get(metric, ""), res.variant_names,
-                                        n_boot, seed, level)
+                                        n_boot, seed, level, strata)
         used[metric] = n
         if n == 0:
             notes.append(f"Metric {metric}: no sample has finite values in every variant; "
@@ -255,5 +280,6 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
     a.modulations, a.grid_cells, a.param_infos = parameters.analyse(
         a, [m for m in res.metrics if m in HEADLINE_METRICS], level)
     a.thresholds = list(thresholds)
+    a.strata = strata
     a.probabilities = probability.by_variant(res, a.thresholds, level)
     return a
