@@ -98,9 +98,9 @@ inline constexpr double kRk4SpeedLoopStepError = 5e-4;
 // ... which reaches the other states only through the rotor-acceleration torque (measured 7e-8).
 inline constexpr double kRk4SlowStateStepError = 1e-6;
 // Dryden variance while altitude (5-105 m) and airspeed (40-80 m/s) change every step: tau_u up
-// to 6.7 s over T = 1e4 s gives a relative standard deviation sqrt(2 tau / T) = 3.7 % (w: 1.8 %);
-// 5 sigma of u. Measured 0.975 (u), 0.971 (w).
-inline constexpr double kDrydenVarianceVarying = 0.18;
+// to 6.7 s over T = 4e5 s gives a relative standard deviation sqrt(2 tau / T) = 0.58 % of the
+// variance (0.3 % of sigma); 5 sigma of u. Measured 1.0020 (u), 1.0031 (w).
+inline constexpr double kDrydenVarianceVarying = 0.03;
 
 // Turbulence recorded in a 1980 s hover (tests/engine/flight/turbulence_flight_test.cpp,
 // tau_u = 0.39 s, tau_w = 0.053 s): the sample sigma has relative sd sqrt(2 tau / T) / 2 = 1 %

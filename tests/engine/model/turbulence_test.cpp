@@ -134,16 +134,18 @@ void check_series(double dt, long n, std::uint64_t seed) {
 
 TEST(Turbulence, VarianceFollowsTheLocalScalesWhenConditionsChange) {
   // Altitude and airspeed change every step (climbing and speeding up): in unit-variance
-  // coordinates the normalised output u / sigma_u(h) keeps unit variance throughout.
+  // coordinates the normalised output u / sigma_u(h) keeps unit variance throughout. The
+  // discretisation is exact at any dt, so dt = 0.1 s buys a long series (T = 4e5 s, 60000 of the
+  // longest tau_u) for a tight bound; sigma_u / sigma_w itself varies by 40 % over the climb.
   Turbulence p;
   random::Stream rng(23, 0, random::Purpose::test);
   State s = stationary_start(rng);
-  const long n = 1'000'000;
-  const double dt = 0.01;
+  const long n = 4'000'000;
+  const double dt = 0.1;
   double su = 0.0, sw = 0.0;
   for (long i = 0; i < n; ++i) {
-    const double h = 5.0 + 100.0 * (0.5 + 0.5 * std::sin(2e-4 * i));
-    const double V = 60.0 + 20.0 * std::cos(3e-4 * i);
+    const double h = 5.0 + 100.0 * (0.5 + 0.5 * std::sin(5e-5 * i));
+    const double V = 60.0 + 20.0 * std::cos(7.5e-5 * i);
     s = step(s, p, dt, h, V, rng);
     const Eigen::Vector3d c = components(s, p, h, V);
     const Scales sc = scales(p, h, V);
