@@ -141,6 +141,11 @@ inline constexpr double kHoverAltitude = 0.02;
 inline constexpr double kRk4VsDopri5Position = 1e-5;   // m
 inline constexpr double kRk4VsDopri5RotorSpeed = 0.1;  // rad/s
 
+// Linear response of the closed loop to a small factor (tests/engine/flight/table1_test.cpp):
+// rotor-speed differences of ~1 % of hover, so the second-order terms are ~1 % of the response.
+// Measured 7.7e-4 (gyro + centripetal); a mis-wired or doubled factor gives 40-100 %.
+inline constexpr double kLinearResponse = 0.1;
+
 // --- study (engine/src/study) ---------------------------------------------------------------
 // Normal quantile (AS 241, ~1e-16 relative) against scipy's ndtri (Cephes, also ~1e-16): both
 // round-off limited; 1e-14 relative to max(1, |z|).
