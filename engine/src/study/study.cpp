@@ -677,6 +677,23 @@ json parse_json_text(const std::string& text) {
       what = what.substr(pos + 2);
     throw ValidationError({{"", "malformed JSON at line " + std::to_string(line) + ", column " +
                                     std::to_string(col) + ": " + what}});
+  } catch (const json::out_of_range& e) {
+    // A number beyond double's range (1e400): nlohmann gives no position, but quotes the number.
+    std::string what = e.what();
+    if (auto pos = what.find("] "); pos != std::string::npos) what = what.substr(pos + 2);
+    std::string where;
+    const auto q0 = what.find('\''), q1 = what.rfind('\'');
+    if (q0 != std::string::npos && q1 > q0) {
+      const auto at = text.find(what.substr(q0 + 1, q1 - q0 - 1));
+      if (at != std::string::npos) {
+        const auto nl = std::count(text.begin(), text.begin() + static_cast<long>(at), '\n');
+        const auto bol = text.rfind('\n', at);
+        where = " at line " + std::to_string(nl + 1) + ", column " +
+                std::to_string(at - (bol == std::string::npos ? 0 : bol + 1) + 1);
+      }
+    }
+    throw ValidationError({{"", "number out of range" + where + ": " + what +
+                                    " (a double holds magnitudes up to 1.8e308)"}});
   }
 }
 
