@@ -73,7 +73,9 @@ def run_test(src, build_dir, spec, timeout):
     env.pop("QUADMC_UPDATE_GOLDEN", None)
     env.pop("QUADMC_TOL_SCALE", None)
     if kind == "gtest":
-        cmd = [os.path.join(build_dir, "tests", binary), f"--gtest_filter={arg}"]
+        # Stop at the first failure: one failing test kills the mutant.
+        cmd = [os.path.join(build_dir, "tests", binary), f"--gtest_filter={arg}",
+               "--gtest_fail_fast"]
     else:
         cmd = [PYTHON, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider", *arg.split()]
     t0 = time.time()
