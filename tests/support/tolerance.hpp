@@ -98,9 +98,9 @@ inline constexpr double kRk4SpeedLoopStepError = 5e-4;
 // ... which reaches the other states only through the rotor-acceleration torque (measured 7e-8).
 inline constexpr double kRk4SlowStateStepError = 1e-6;
 // Dryden variance while altitude (5-105 m) and airspeed (40-80 m/s) change every step: tau_u up
-// to 6.7 s over T = 1e4 s gives a relative standard deviation sqrt(2 tau / T) = 3.7 % (w: 1.8 %);
-// 5 sigma of u. Measured 0.975 (u), 0.971 (w).
-inline constexpr double kDrydenVarianceVarying = 0.18;
+// to 6.7 s over T = 4e5 s gives a relative standard deviation sqrt(2 tau / T) = 0.58 % of the
+// variance (0.3 % of sigma); 5 sigma of u. Measured 1.0020 (u), 1.0031 (w).
+inline constexpr double kDrydenVarianceVarying = 0.03;
 
 // Turbulence recorded in a 1980 s hover (tests/engine/flight/turbulence_flight_test.cpp,
 // tau_u = 0.39 s, tau_w = 0.053 s): the sample sigma has relative sd sqrt(2 tau / T) / 2 = 1 %
@@ -140,6 +140,11 @@ inline constexpr double kHoverAltitude = 0.02;
 // dominates the rotor speeds at take-off. Measured 3.3e-6 m and 3.3e-2 rad/s (0.015 % of w_h).
 inline constexpr double kRk4VsDopri5Position = 1e-5;   // m
 inline constexpr double kRk4VsDopri5RotorSpeed = 0.1;  // rad/s
+
+// Linear response of the closed loop to a small factor (tests/engine/flight/table1_test.cpp):
+// rotor-speed differences of ~1 % of hover, so the second-order terms are ~1 % of the response.
+// Measured 7.7e-4 (gyro + centripetal); a mis-wired or doubled factor gives 40-100 %.
+inline constexpr double kLinearResponse = 0.1;
 
 // --- study (engine/src/study) ---------------------------------------------------------------
 // Normal quantile (AS 241, ~1e-16 relative) against scipy's ndtri (Cephes, also ~1e-16): both
