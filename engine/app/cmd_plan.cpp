@@ -32,6 +32,13 @@ std::string csv_field(const std::string& s) {
 
 void add_plan_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("plan", "Print the sampled parameter table of a study");
+  cmd->footer(R"(Examples:
+  quadmc plan studies/wind-sweep.json              # tab-separated, one row per sample
+  quadmc plan studies/sensitivity.json --csv > samples.csv
+
+Columns: sample_id, then one per parameter in the listed order. Grid and choice parameters whose
+values are not all numbers show the 0-based index of the value. Warnings go to stderr.
+Reference: docs/studies.md.)");
   struct Options {
     std::string path;
     bool csv = false;
@@ -52,6 +59,8 @@ void add_plan_command(CLI::App& app) {
                   << "\n";
       throw CLI::RuntimeError(kExitBadInput);
     }
+    for (const auto& w : s.warnings)
+      std::cerr << "warning: " << w.pointer << ": " << w.message << "\n";
     const char* sep = opt->csv ? "," : "\t";
     std::cout << "sample_id";
     for (const auto& p : s.parameters) std::cout << sep << (opt->csv ? csv_field(p.name) : p.name);

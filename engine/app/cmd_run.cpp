@@ -2,7 +2,10 @@
 #include <csignal>
 #include <iostream>
 
+#include <thread>
+
 #include "commands.hpp"
+#include "estimate.hpp"
 #include "quadmc/runner/study_runner.hpp"
 
 namespace quadmc::app {
@@ -32,6 +35,21 @@ int run(const RunArgs& a, const std::string& command_line) {
   } catch (const study::ValidationError& e) {
     std::cerr << "quadmc run: " << a.study << " is not a valid study:\n" << e.what() << "\n";
     return kExitBadInput;
+  }
+  // Study warnings and the resource check of `validate` (estimate.hpp), before anything flies.
+  for (const auto& w : s.warnings)
+    std::cerr << "warning: " << w.pointer << ": " << w.message << "\n";
+  {
+    const unsigned threads = a.threads > 0 ? static_cast<unsigned>(a.threads)
+                                           : std::max(1u, std::thread::hardware_concurrency());
+    const auto verdict =
+        judge(s, estimate_resources(s, threads), a.allow_large || s.sampling.allow_large, false);
+    for (const auto& w : verdict.warnings) std::cerr << "warning: " << w << "\n";
+    if (!verdict.errors.empty()) {
+      for (const auto& m : verdict.errors)
+        std::cerr << "quadmc run: " << a.study << ": " << m << "\n";
+      return kExitBadInput;
+    }
   }
   runner::RunOptions o;
   o.output = a.output;

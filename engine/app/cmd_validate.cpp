@@ -1,6 +1,5 @@
 // quadmc validate STUDY.json: check a study file and print its plan (or every error, exit 2).
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,43 +7,20 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "quadmc/flight/flight.hpp"
+#include "estimate.hpp"
 #include "quadmc/study/study.hpp"
 
 namespace quadmc::app {
 
 namespace {
 
-// Wall time of one flight of the study's sample 0 in its most expensive variant (most factors
-// on), scaled to the full duration if the scenario is longer than 30 s: a per-run estimate on
-// this machine (one thread).
-double estimate_run_seconds(const study::Study& s, double& simulated, std::string& status) {
-  FlightConfig cfg = study::config_for_sample(s, 0);
-  const auto cost = [](const Factors& f) {
-    return int(f.gyro) + int(f.centripetal) + int(f.drag) + int(f.wind) + int(f.rotor_inertia);
-  };
-  const auto& v = *std::max_element(
-      s.variants.begin(), s.variants.end(),
-      [&](const auto& a, const auto& b) { return cost(a.factors) < cost(b.factors); });
-  simulated = std::min(cfg.scenario.duration, 30.0);
-  const double full = cfg.scenario.duration;
-  cfg.scenario.duration = simulated;
-  random::Stream turbulence(s.seed, 0, random::Purpose::turbulence);
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto outcome = flight::fly(cfg, v.factors, &turbulence, {});
-  status = v.name + ": " + flight::kStatusNames[static_cast<int>(outcome.status)];
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return wall * full / simulated;
+std::string plural(std::uint64_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-std::string human_seconds(double s) {
-  char buf[64];
-  if (s < 120)
-    std::snprintf(buf, sizeof buf, "%.3g s", s);
-  else if (s < 7200)
-    std::snprintf(buf, sizeof buf, "%.3g min", s / 60);
-  else
-    std::snprintf(buf, sizeof buf, "%.3g h", s / 3600);
+std::string percent(double f) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, f >= 0.01 ? "%.0f %%" : "%.2g %%", 100 * f);
   return buf;
 }
 
@@ -55,8 +31,9 @@ void print_plan(const study::Study& s, std::ostream& out) {
   if (!s.description.empty()) out << "description: " << s.description << "\n";
   out << "seed: " << s.seed << "\n";
   const char* design = study::kDesignNames[static_cast<int>(s.sampling.design)];
-  out << "samples: " << s.sample_count() << " = " << s.grid_points() << " grid point(s) x "
-      << s.design_rows() << " row(s) of the " << design
+  out << "samples: " << s.sample_count() << " = "
+      << plural(s.grid_points(), "grid point", "grid points") << " x "
+      << plural(s.design_rows(), "row", "rows") << " of the " << design
       << " design (samples = " << s.sampling.samples << ")\n";
   out << "variants: " << s.variants.size()
       << " (reference: " << s.variants[s.reference_variant].name << ")\n";
@@ -81,30 +58,55 @@ void print_plan(const study::Study& s, std::ostream& out) {
   out << "\nrun time limit: " << s.outputs.run_time_limit_s << " s per run\n";
 }
 
+void print_warnings(const study::Study& s, std::ostream& out) {
+  for (const auto& w : s.warnings) out << "warning: " << w.pointer << ": " << w.message << "\n";
+}
+
 void add_validate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("validate", "Check a study file and print its plan");
+  cmd->footer(R"(Examples:
+  quadmc validate studies/smoke.json                 # plan, warnings, time/memory/disk estimate
+  quadmc validate my-study.json --no-estimate        # plan only (no test flights)
+  quadmc validate my-study.json --canonical > run.json   # the study as run, every field explicit
+  quadmc validate big.json --max-runs 1000000 --allow-large
+
+Every error is listed with its JSON pointer in the study file (exit 2). Warnings (exit 0) name
+parameters that cannot change any flight and configs that will fly badly; `quadmc run` repeats
+them. The estimate times a few short flights of the first, middle and last samples through the
+runner (about 2 s at most, whatever the study) and scales them; it refuses a study that needs
+more memory or disk than this machine has unless --allow-large is given.
+Reference: docs/studies.md, docs/config.md, schemas/study.schema.json.)");
   struct Options {
     std::string path;
     bool allow_large = false;
     std::uint64_t max_runs = study::ParseOptions{}.max_runs;
-    bool estimate = true;
+    bool no_estimate = false;
     bool canonical = false;
+    bool warnings_json = false;
+    unsigned threads = 0;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("study", opt->path, "Study file (JSON)")->required();
   cmd->add_flag("--allow-large", opt->allow_large,
-                "Accept more runs than --max-runs (same as sampling.allow_large)");
+                "Accept more runs than --max-runs (same as sampling.allow_large), and more "
+                "memory or disk than this machine has");
   cmd->add_option("--max-runs", opt->max_runs, "Run count above which --allow-large is needed")
       ->capture_default_str();
-  cmd->add_flag("!--no-estimate", opt->estimate, "Do not time a test flight");
+  cmd->add_flag("--no-estimate", opt->no_estimate,
+                "Do not time test flights (memory and disk are still estimated)");
+  cmd->add_option("--threads", opt->threads, "Threads the estimate assumes (0: all cores)");
   cmd->add_flag("--canonical", opt->canonical,
-                "Print only the canonical study JSON (every config field, defaults filled)");
+                "Print only the canonical study JSON, indented (every config field, defaults "
+                "filled)");
+  cmd->add_flag("--warnings-json", opt->warnings_json,
+                "Print only the warnings as a JSON array of {pointer, message} (for tools)");
   cmd->callback([opt] {
     study::Study s;
     try {
       s = study::load_study(opt->path, {opt->max_runs, opt->allow_large});
     } catch (const study::ValidationError& e) {
-      std::cerr << "quadmc validate: " << opt->path << ": " << e.issues.size() << " error(s)\n";
+      std::cerr << "quadmc validate: " << opt->path << ": "
+                << plural(e.issues.size(), "error", "errors") << "\n";
       for (const auto& i : e.issues)
         std::cerr << "  " << (i.pointer.empty() ? "(file)" : i.pointer) << ": " << i.message
                   << "\n";
@@ -114,17 +116,46 @@ void add_validate_command(CLI::App& app) {
       std::cout << s.canonical.dump(2) << "\n";
       return;
     }
+    if (opt->warnings_json) {
+      nlohmann::json w = nlohmann::json::array();
+      for (const auto& i : s.warnings)
+        w.push_back({{"pointer", i.pointer}, {"message", i.message}});
+      std::cout << w.dump(2) << "\n";
+      return;
+    }
     std::cout << opt->path << ": valid\n";
     print_plan(s, std::cout);
-    if (opt->estimate) {
-      double simulated = 0;
-      std::string status;
-      const double per_run = estimate_run_seconds(s, simulated, status);
-      const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-      std::cout << "estimate: " << human_seconds(per_run) << " per run (timed a " << simulated
-                << " s flight of sample 0 here, " << status << "), about "
-                << human_seconds(per_run * static_cast<double>(s.run_count()) / threads)
-                << " for all runs on " << threads << " thread(s)\n";
+    print_warnings(s, std::cout);
+    const unsigned threads =
+        opt->threads ? opt->threads : std::max(1u, std::thread::hardware_concurrency());
+    Estimate e;
+    try {
+      e = opt->no_estimate ? estimate_resources(s, threads) : estimate_study(s, threads);
+    } catch (const std::exception& ex) {
+      std::cerr << "quadmc validate: " << opt->path << ": sample 0 cannot be flown: " << ex.what()
+                << "\n";
+      throw CLI::RuntimeError(kExitBadInput);
+    }
+    if (!opt->no_estimate) {
+      std::cout << "estimate: " << human_seconds(e.per_run_s) << " per run, about "
+                << human_seconds(e.total_s) << " for all " << s.run_count() << " runs on "
+                << plural(e.threads, "thread", "threads") << " (timed "
+                << plural(static_cast<std::uint64_t>(e.timed_samples), "sample", "samples") << " x "
+                << plural(s.variants.size(), "variant", "variants") << " here, each flight cut to "
+                << percent(e.timed_fraction) << " of its duration"
+                << (e.probe_cut ? "; flights are very slow, the rate probe was cut" : "") << ")\n";
+    }
+    std::cout << "memory: about " << human_bytes(e.memory_bytes) << " with "
+              << plural(e.threads, "thread", "threads") << " (" << human_bytes(e.memory_available)
+              << " available); disk: about " << human_bytes(e.disk_bytes) << " ("
+              << human_bytes(e.disk_available) << " free here)\n";
+    const auto verdict = judge(s, e, opt->allow_large || s.sampling.allow_large, !opt->no_estimate);
+    for (const auto& w : verdict.warnings) std::cout << "warning: " << w << "\n";
+    if (!verdict.errors.empty()) {
+      std::cerr << "quadmc validate: " << opt->path << ": "
+                << plural(verdict.errors.size(), "error", "errors") << "\n";
+      for (const auto& m : verdict.errors) std::cerr << "  (resources): " << m << "\n";
+      throw CLI::RuntimeError(kExitBadInput);
     }
   });
 }

@@ -40,7 +40,14 @@ void check(const FlightConfig& cfg, std::vector<Issue>& issues, const std::strin
   non_negative("/vehicle/rotor_inertia", v.rotor_inertia);
   for (int i = 0; i < 3; ++i)
     non_negative("/vehicle/drag_coeff/" + std::to_string(i), v.drag_coeff[i]);
-  non_negative("/vehicle/gravity", v.gravity);
+  // Gravity 0 leaves nothing to hover against: the hover rotor speed is 0 and the gains degenerate.
+  positive("/vehicle/gravity", v.gravity);
+  auto fraction = [&](const std::string& ptr, double x) {
+    if (!(x >= 0.0 && x <= 1.0))
+      c.add(prefix + ptr, "found " + json(x).dump() + ", expected a fraction in [0, 1]");
+  };
+  fraction("/vehicle/fill_lateral", v.fill_lateral);
+  fraction("/vehicle/fill_base", v.fill_base);
   non_negative("/vehicle/body_radius", v.body_radius);
   non_negative("/vehicle/body_height", v.body_height);
   const auto& m = cfg.motor;
@@ -66,6 +73,36 @@ void check(const FlightConfig& cfg, std::vector<Issue>& issues, const std::strin
   positive("/wind/turbulence/min_altitude", w.turbulence.min_altitude);
   positive("/wind/turbulence/min_airspeed", w.turbulence.min_airspeed);
   positive("/scenario/duration", cfg.scenario.duration);
+  // The vehicle starts on the ground at altitude 0: a hover at or below it never takes off.
+  positive("/scenario/hover_altitude", cfg.scenario.hover_altitude);
+  non_negative("/scenario/maneuver_start", cfg.scenario.maneuver_start);
+  non_negative("/wind/profile_exponent", w.profile_exponent);
+  non_negative("/wind/pressure_coeff", w.pressure_coeff);
+  non_negative("/wind/turbulence/w20", w.turbulence.w20);
+  positive("/controller/max_climb_rate", cfg.controller.max_climb_rate);
+  non_negative("/controller/max_differential", cfg.controller.max_differential);
+  // Pole placement needs stable, finite closed-loop poles (only used when gains are derived).
+  if (cfg.controller.derive_gains) {
+    auto poles = [&](const std::string& ptr, const double* p, std::size_t n) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (p[i] < 0.0 && std::isfinite(p[i])) continue;
+        std::string where = prefix;
+        where += ptr;
+        if (n > 1) {
+          where += '/';
+          where += std::to_string(i);
+        }
+        c.add(where, "found " + json(p[i]).dump() +
+                         ", expected a finite negative closed-loop pole in rad/s (a pole >= 0 is "
+                         "an unstable or marginal loop)");
+      }
+    };
+    const auto& k = cfg.controller;
+    poles("/controller/horizontal_poles", k.horizontal_poles.data(), k.horizontal_poles.size());
+    poles("/controller/vertical_pole", &k.vertical_pole, 1);
+    poles("/controller/altitude_poles", k.altitude_poles.data(), k.altitude_poles.size());
+    poles("/controller/yaw_poles", k.yaw_poles.data(), k.yaw_poles.size());
+  }
   positive("/controller/rate_hz", cfg.controller.rate_hz);
   positive("/controller/max_rotor_speed", cfg.controller.max_rotor_speed);
   const auto& in = cfg.integrator;

@@ -55,6 +55,10 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
                     std::vector<ParameterSpec>& out);
 // The extreme values a parameter can take, each with the study-file pointer that gives it.
 std::vector<std::pair<json, std::string>> extremes(const ParameterSpec& s, const std::string& p);
+// The values a parameter practically reaches: every grid/choice value, or the 1e-9 and 1 - 1e-9
+// quantiles of a distribution (flyability is judged there, physical validity at extremes()).
+std::vector<std::pair<json, std::string>> practical_extremes(const ParameterSpec& s,
+                                                             const std::string& p);
 // True when one pointer addresses a part of the other's value (or the same value).
 bool overlaps(const std::string& a, const std::string& b);
 

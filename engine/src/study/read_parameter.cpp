@@ -354,4 +354,14 @@ std::vector<std::pair<json, std::string>> extremes(const ParameterSpec& s, const
   return out;
 }
 
+std::vector<std::pair<json, std::string>> practical_extremes(const ParameterSpec& s,
+                                                             const std::string& p) {
+  if (s.kind == ParameterKind::grid || s.kind == ParameterKind::choice) return extremes(s, p);
+  std::vector<std::pair<json, std::string>> out;
+  const std::string kp = p + "/" + kKinds[static_cast<int>(s.kind)];
+  for (double u : {1e-9, 1.0 - 1e-9})
+    out.emplace_back(s.json_value(random::quantile(s.distribution, u)), kp);
+  return out;
+}
+
 }  // namespace quadmc::study::detail

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "quadmc/study/checks.hpp"
 #include "read.hpp"
 
 namespace quadmc::study {
@@ -83,9 +84,13 @@ Study parse(const json& j, const ParseOptions& options) {
   std::vector<Issue> base_issues;
   if (base_ok) {
     config::check(s.base, base_issues);
+    if (base_issues.empty()) check_flyable(s.base, base_issues, s.warnings);
     for (const auto& i : base_issues) c.add("/base" + i.pointer, i.message);
+    for (auto& w : s.warnings) w.pointer = "/base" + w.pointer;
   }
   s.base_json = config::to_json(s.base);
+  std::vector<Issue> base_warnings;  // unprefixed, as check_flyable gives them
+  for (const auto& w : s.warnings) base_warnings.push_back({w.pointer.substr(5), w.message});
 
   // Parameters.
   if (auto it = j.find("parameters"); it != j.end()) {
@@ -114,6 +119,10 @@ Study parse(const json& j, const ParseOptions& options) {
         (s.parameters[a].is_grid() ? s.grid_parameters : s.random_parameters).push_back(a);
         // Every value the parameter can take must give a valid config (one parameter at a time).
         if (!base_ok) continue;  // the base did not read: nothing to patch
+        // Physical validity at the ends of the support; flyability at the practical extremes
+        // (quantiles 1e-9 and 1 - 1e-9 of a distribution: a one-sided truncated normal mass
+        // would otherwise "reach" 1.8e308 kg).
+        bool physical = true;
         for (const auto& [value, where] : extremes(s.parameters[a], p)) {
           json patched = s.base_json;
           patched[json::json_pointer(s.parameters[a].pointer)] = value;
@@ -127,8 +136,33 @@ Study parse(const json& j, const ParseOptions& options) {
             c.add(where, "can take " + config::brief(value) + " at " + s.parameters[a].pointer +
                              ", which makes the config invalid (" + added->pointer + ": " +
                              added->message + ")");
+            physical = false;
             break;
           }
+        }
+        if (!physical || !base_issues.empty()) continue;
+        for (const auto& [value, where] : detail::practical_extremes(s.parameters[a], p)) {
+          json patched = s.base_json;
+          patched[json::json_pointer(s.parameters[a].pointer)] = value;
+          std::vector<Issue> local, fly_warnings;
+          const FlightConfig cfg = config::read_flight_config(patched, local);
+          if (local.empty()) check_flyable(cfg, local, fly_warnings);
+          if (!local.empty()) {
+            c.add(where, "can take " + config::brief(value) + " at " + s.parameters[a].pointer +
+                             ", with which the vehicle cannot fly (" + local.front().pointer +
+                             ": " + local.front().message + ")");
+            break;
+          }
+          const auto added =
+              std::find_if(fly_warnings.begin(), fly_warnings.end(), [&](const Issue& w) {
+                return std::find(base_warnings.begin(), base_warnings.end(), w) ==
+                       base_warnings.end();
+              });
+          if (added != fly_warnings.end() &&
+              std::none_of(s.warnings.begin(), s.warnings.end(),
+                           [&](const Issue& x) { return x.pointer == where; }))
+            s.warnings.push_back({where, "can take " + config::brief(value) + " at " +
+                                             s.parameters[a].pointer + ": " + added->message});
         }
       }
     }
@@ -213,6 +247,7 @@ Study parse(const json& j, const ParseOptions& options) {
   }
 
   if (!issues.empty()) throw ValidationError(std::move(issues));
+  for (auto& w : inert_parameters(s)) s.warnings.push_back(std::move(w));
 
   // Canonical form: every default explicit, so a later change of defaults cannot change a rerun.
   json params = json::array();

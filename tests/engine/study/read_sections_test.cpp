@@ -36,7 +36,7 @@ json grid(const std::string& pointer, double lo, double hi, int count) {
 TEST(StudyCounts, SamplesTimesRowsThatOverflowAreAnError) {
   const json j{{"name", "o"},
                {"parameters",
-                {grid("/vehicle/mass", 1, 2, 3000), grid("/vehicle/arm_length", 0.2, 0.3, 3000),
+                {grid("/vehicle/mass", 1, 1.5, 3000), grid("/vehicle/arm_length", 0.2, 0.3, 3000),
                  grid("/vehicle/body_radius", 0.2, 0.3, 3000)}},
                {"sampling", {{"samples", 2147483643}, {"allow_large", true}}}};
   const auto is = issues_of(j);
@@ -50,7 +50,7 @@ TEST(StudyCounts, SamplesTimesRowsThatOverflowAreAnError) {
 TEST(StudyCounts, LargeButRepresentableCountsAreReportedExactly) {
   const json j{{"name", "o"},
                {"parameters",
-                {grid("/vehicle/mass", 1, 2, 3000), grid("/vehicle/arm_length", 0.2, 0.3, 3000)}},
+                {grid("/vehicle/mass", 1, 1.5, 3000), grid("/vehicle/arm_length", 0.2, 0.3, 3000)}},
                {"sampling", {{"samples", 2097152}}},
                {"factors", {{"full_factorial", {"gyro", "drag"}}}}};
   const auto is = issues_of(j);

@@ -230,8 +230,16 @@ TEST(Study, ParametersMustKeepTheConfigPhysical) {
   EXPECT_TRUE(issues_of(json{{"name", "p"},
                              {"parameters",
                               {{{"pointer", "/vehicle/mass"},
-                                {"normal", {{"mean", 1.0}, {"sd", 0.5}, {"lower", 0.2}}}}}}})
+                                {"normal", {{"mean", 1.0}, {"sd", 0.05}, {"lower", 0.2}}}}}}})
                   .empty());
+  // ... but not one that practically reaches masses the rotors cannot lift: the 1 - 1e-9
+  // quantile of normal(1, 0.5) is 4 kg, above the 1.85 kg the paper's rotors hover at 12 V.
+  EXPECT_TRUE(
+      mentions(issues_of(json{{"name", "p"},
+                              {"parameters",
+                               {{{"pointer", "/vehicle/mass"},
+                                 {"normal", {{"mean", 1.0}, {"sd", 0.5}, {"lower", 0.2}}}}}}}),
+               "/parameters/0/normal", "cannot hover"));
   // A grid value that breaks dt <= control period names the offending grid entry.
   issues = issues_of(
       json{{"name", "p"},

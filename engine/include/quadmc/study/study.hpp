@@ -46,6 +46,9 @@ struct Study {
   std::vector<Variant> variants;
   std::size_t reference_variant = 0;
   OutputsSpec outputs;
+  // Problems that do not stop the study (study-file pointers): parameters that cannot change any
+  // flight, configs that will saturate their motors (checks.hpp). validate and run print them.
+  std::vector<Issue> warnings;
 
   // Indices into `parameters`, in listed order.
   std::vector<std::size_t> grid_parameters, random_parameters;

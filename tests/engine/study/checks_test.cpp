@@ -1,0 +1,136 @@
+// Configs that cannot fly are errors, configs that will fly badly and parameters that cannot
+// change any flight are warnings (checks.hpp); every one names its study-file pointer.
+#include "quadmc/study/checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadmc/model/motor.hpp"
+#include "quadmc/study/study.hpp"
+
+namespace quadmc::study {
+namespace {
+
+using nlohmann::json;
+
+std::vector<Issue> issues_of(const json& j) {
+  try {
+    (void)parse_study(j);
+  } catch (const ValidationError& e) {
+    return e.issues;
+  }
+  return {};
+}
+
+bool mentions(const std::vector<Issue>& issues, const std::string& pointer,
+              const std::string& text = "") {
+  for (const auto& i : issues)
+    if (i.pointer == pointer && i.message.find(text) != std::string::npos) return true;
+  return false;
+}
+
+// Hover needs m g = 4 b w^2; the paper's vehicle hovers at 213.5 rad/s and its bldc motors reach
+// 290.4 rad/s at 12 V (the positive root of k_M (U - k_e w)/R = d w^2): hover is 54 % of the
+// maximum thrust, no warning.
+TEST(Flyable, ThePapersVehicleHoversWithMargin) {
+  const FlightConfig cfg;
+  EXPECT_NEAR(hover_rotor_speed(cfg), std::sqrt(9.81 / (4 * 53.81e-6)), 1e-9);
+  EXPECT_EQ(max_rotor_speed(cfg), model::steady_state_speed(cfg.motor, cfg.vehicle, 12.0));
+  std::vector<Issue> errors, warnings;
+  check_flyable(cfg, errors, warnings);
+  EXPECT_TRUE(errors.empty());
+  EXPECT_TRUE(warnings.empty());
+}
+
+// The mass at which hover takes exactly the maximum thrust: 4 b w_max^2 / g. Just above it the
+// vehicle cannot hover (error), at 90 % of it hover takes 90 % of the thrust (warning).
+TEST(Flyable, TooHeavyOrTooLowAVoltageIsAnErrorAndAThinMarginAWarning) {
+  FlightConfig cfg;
+  const double w = max_rotor_speed(cfg);
+  const double m_max = 4 * cfg.vehicle.thrust_coeff * w * w / cfg.vehicle.gravity;
+  std::vector<Issue> errors, warnings;
+  cfg.vehicle.mass = m_max * 1.001;
+  check_flyable(cfg, errors, warnings, "/base");
+  EXPECT_TRUE(mentions(errors, "/base/motor/voltage_max", "cannot hover")) << format_issues(errors);
+  errors.clear();
+  cfg.vehicle.mass = 0.9 * m_max;
+  check_flyable(cfg, errors, warnings, "/base");
+  EXPECT_TRUE(errors.empty()) << format_issues(errors);
+  EXPECT_TRUE(mentions(warnings, "/base/motor/voltage_max", "hover takes 90 %"))
+      << format_issues(warnings);
+  // A 1 mV supply: the motors barely turn.
+  EXPECT_TRUE(mentions(issues_of({{"name", "v"}, {"base", {{"motor", {{"voltage_max", 1e-3}}}}}}),
+                       "/base/motor/voltage_max", "cannot hover"));
+  // Ideal motors are limited by the controller's rotor speed limit only.
+  EXPECT_TRUE(mentions(issues_of({{"name", "i"},
+                                  {"base",
+                                   {{"motor", {{"model", "ideal"}}},
+                                    {"controller", {{"max_rotor_speed", 200.0}}}}}}),
+                       "/base/vehicle/mass", "controller.max_rotor_speed"));
+}
+
+// A 10^6 kg vehicle, gravity 0, a positive pole, a negative hover altitude: rejected before
+// running, each at its pointer, in one pass with the parameter-range errors.
+TEST(Flyable, ConfigsThatCannotFlyAreRejectedAllAtOnce) {
+  const auto is = issues_of(
+      {{"name", "c"},
+       {"base",
+        {{"vehicle", {{"gravity", 0.0}}},
+         {"controller", {{"horizontal_poles", {-3.0, 1.0, -5.0}}, {"yaw_poles", {0.0, -3.0}}}},
+         {"scenario", {{"hover_altitude", -1.0}, {"maneuver_start", -2.0}}}}},
+       {"parameters", {{{"pointer", "/vehicle/mass"}, {"grid", {1.0, 1e6}}}}}});
+  EXPECT_TRUE(mentions(is, "/base/vehicle/gravity", "> 0")) << format_issues(is);
+  EXPECT_TRUE(mentions(is, "/base/controller/horizontal_poles/1", "negative closed-loop pole"));
+  EXPECT_TRUE(mentions(is, "/base/controller/yaw_poles/0", "negative closed-loop pole"));
+  EXPECT_TRUE(mentions(is, "/base/scenario/hover_altitude", "> 0"));
+  EXPECT_TRUE(mentions(is, "/base/scenario/maneuver_start", ">= 0"));
+  EXPECT_EQ(is.size(), 5u) << format_issues(is);
+  // With a sound base, the parameter's 10^6 kg value is the error.
+  EXPECT_TRUE(
+      mentions(issues_of({{"name", "c"},
+                          {"parameters", {{{"pointer", "/vehicle/mass"}, {"grid", {1.0, 1e6}}}}}}),
+               "/parameters/0/grid/1", "cannot hover"));
+}
+
+TEST(Flyable, AManoeuvreAfterTheEndAndANonRigidInertiaAreWarnings) {
+  const Study s = parse_study({{"name", "w"},
+                               {"base",
+                                {{"scenario", {{"duration", 4.0}, {"maneuver_start", 5.0}}},
+                                 {"vehicle", {{"inertia", {{"Izz", 0.2}}}}}}}});
+  EXPECT_TRUE(mentions(s.warnings, "/base/scenario/maneuver_start", "only hover"));
+  EXPECT_TRUE(mentions(s.warnings, "/base/vehicle/inertia/Izz", "rigid body"));
+}
+
+// A parameter no variant's flight reads is a warning naming why (issue 13 item 2).
+TEST(InertParameters, ParametersThatCannotChangeAnyFlightAreNamed) {
+  const json params = {
+      {{"pointer", "/wind/gusts/1/peak"}, {"uniform", {{"lower", 1.0}, {"upper", 2.0}}}},
+      {{"pointer", "/vehicle/mass"}, {"uniform", {{"lower", 0.9}, {"upper", 1.1}}}},
+      {{"pointer", "/motor/inductance"}, {"grid", {1e-5, 2e-5}}},
+      {{"pointer", "/integrator/rel_tol"}, {"grid", {1e-8, 1e-9}}},
+      {{"pointer", "/controller/velocity_x/kp"}, {"grid", {1.0, 2.0}}},
+      {{"pointer", "/vehicle/drag_coeff/0"}, {"grid", {0.5, 1.0}}}};
+  const Study s = parse_study({{"name", "inert"},
+                               {"parameters", params},
+                               {"factors", {{"one_at_a_time", {"gyro", "drag"}}}}});
+  EXPECT_TRUE(mentions(s.warnings, "/parameters/0/pointer", "wind factor"))
+      << format_issues(s.warnings);
+  EXPECT_FALSE(mentions(s.warnings, "/parameters/1/pointer"));
+  EXPECT_TRUE(mentions(s.warnings, "/parameters/2/pointer", "quasi-steady"));
+  EXPECT_TRUE(mentions(s.warnings, "/parameters/3/pointer", "rk4"));
+  EXPECT_TRUE(mentions(s.warnings, "/parameters/4/pointer", "derived"));
+  EXPECT_FALSE(mentions(s.warnings, "/parameters/5/pointer"));  // the drag variant uses it
+  EXPECT_EQ(s.warnings.size(), 4u) << format_issues(s.warnings);
+  // With the wind factor on in a variant the gust parameter matters; varying the integrator kind
+  // makes the tolerances matter too.
+  json p2 = params;
+  p2.push_back({{"pointer", "/integrator/kind"}, {"grid", {"rk4", "dopri5"}}});
+  const Study w = parse_study(
+      {{"name", "w"}, {"parameters", p2}, {"factors", {{"one_at_a_time", {"wind", "drag"}}}}});
+  EXPECT_FALSE(mentions(w.warnings, "/parameters/0/pointer")) << format_issues(w.warnings);
+  EXPECT_FALSE(mentions(w.warnings, "/parameters/3/pointer"));
+}
+
+}  // namespace
+}  // namespace quadmc::study
