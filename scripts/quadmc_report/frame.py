@@ -14,8 +14,9 @@ column per sampled parameter (the value the flight used; a choice of non-numbers
 categorical of the chosen values written as JSON) and one float column per metric, in the file's
 order. ``df.attrs`` holds ``units`` (column -> units; parameters and metrics), ``definitions``
 (metric -> definition), ``pointers`` (parameter -> JSON pointer), ``study`` (the study as run, a
-dict) and ``file``. A parameter and a metric never share a name in quadmc files; if a file ever
-had one, the parameter column is prefixed ``param:``.
+dict) and ``file``. A parameter named like a column before it (a toggle, e.g. the
+``rotor_inertia`` grid of studies/inertia-sweep.json) or like a metric is prefixed ``param:``
+(``param:rotor_inertia``).
 
 Only pandas, numpy and h5py are needed (no matplotlib, no scipy).
 """
