@@ -126,3 +126,14 @@ def test_dataframe_of_a_choice_of_objects_is_categorical(tmp_path):
     df = read_frame(path)
     assert str(df.inertia.dtype) == "category"
     assert df.inertia.tolist()[1] == '{"xx": 0.081, "yy": 0.142, "zz": 0.081}'
+
+
+def test_dataframe_prefixes_a_parameter_named_like_a_toggle(tmp_path):
+    pytest.importorskip("pandas")
+    from quadmc_report.frame import read_frame
+    path = synthetic.write(tmp_path / "ri.h5", n_samples=2,
+                           params={"rotor_inertia": ("/vehicle/rotor_inertia", [3e-5, 6e-5])})
+    df = read_frame(path)
+    assert df["rotor_inertia"].dtype == np.int8  # the toggle
+    assert list(df["param:rotor_inertia"].unique()) == [3e-5, 6e-5]
+    assert df.attrs["pointers"]["param:rotor_inertia"] == "/vehicle/rotor_inertia"
