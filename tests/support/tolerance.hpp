@@ -52,6 +52,11 @@ inline constexpr double kOrderRatio = 0.2;
 // ~tau an absolute one <= 0.5 %; 3 % and 0.025 are 5 sigma.
 inline constexpr double kDrydenVariance = 0.03;
 inline constexpr double kDrydenCorrelation = 0.025;
+// Filtered derivative (control/derivative.hpp) against its analytic continuous-time response: the
+// first-order-hold discretisation is exact for a piecewise-linear input, so only the matrix
+// exponential (Pade, ~1e-15 relative) and ~200 recursion steps of O(1)..O(wf^2) terms remain;
+// 1e-9 (absolute, in the derivative's units) leaves a margin of ~1e3 over the measured residual.
+inline constexpr double kFilteredDerivative = 1e-9;
 // Quasi-steady current vs the sub-stepped L di/dt reference: the torque lags by L/R = 25 us
 // after each voltage jump, so the speed error is bounded by |lambda| L/R ~ 1 % of the command
 // step (measured 0.22 % at the 1 ms samples).

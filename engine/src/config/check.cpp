@@ -68,6 +68,8 @@ void check(const FlightConfig& cfg, std::vector<Issue>& issues, const std::strin
   positive("/scenario/duration", cfg.scenario.duration);
   positive("/controller/rate_hz", cfg.controller.rate_hz);
   positive("/controller/max_rotor_speed", cfg.controller.max_rotor_speed);
+  positive("/controller/derivative_cutoff", cfg.controller.derivative_cutoff);
+  positive("/controller/derivative_damping", cfg.controller.derivative_damping);
   const auto& in = cfg.integrator;
   positive("/integrator/dt", in.dt);
   positive("/integrator/rel_tol", in.rel_tol);

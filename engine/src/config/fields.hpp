@@ -113,6 +113,9 @@ void fields(V& v, Controller& x) {
   v("max_differential", x.max_differential);
   v("max_rotor_speed", x.max_rotor_speed);
   v("tilt_compensation", x.tilt_compensation);
+  v("derivative", x.derivative);
+  v("derivative_cutoff", x.derivative_cutoff);
+  v("derivative_damping", x.derivative_damping);
 }
 template <class V>
 void fields(V& v, Integrator& x) {
@@ -147,6 +150,11 @@ template <>
 struct EnumNames<MotorModel> {
   static constexpr std::array<std::pair<MotorModel, const char*>, 2> table{
       {{MotorModel::bldc, "bldc"}, {MotorModel::ideal, "ideal"}}};
+};
+template <>
+struct EnumNames<DerivativeKind> {
+  static constexpr std::array<std::pair<DerivativeKind, const char*>, 2> table{
+      {{DerivativeKind::raw, "raw"}, {DerivativeKind::filtered, "filtered"}}};
 };
 template <>
 struct EnumNames<IntegratorKind> {

@@ -45,11 +45,24 @@ Update update(const Gains& g, const ControllerState& s, const Measurement& m, co
   ch.climb_rate_cmd = vd.y();
   if (rebase) vd1 = vd2 = vd;
 
-  // Velocity errors and their backward differences (inertial frame); a derivative term is used
+  // Velocity errors and their derivative estimates (inertial frame); a derivative term is used
   // only once the history it needs exists, so the first updates do not kick.
   const Eigen::Vector3d e = vd - m.velocity_inertial;
   ch.error = e;
-  if (history >= 1) {
+  if (g.derivative == DerivativeKind::filtered) {
+    // Both filters start at rest on their first input (estimates zero); a re-based reference
+    // restarts its filter at rest on the new law, the analogue of vd1 = vd2 = vd below.
+    if (history == 0) {
+      n.measured = filter_at_rest(m.velocity_inertial);
+      n.desired = filter_at_rest(vd);
+    } else {
+      n.measured = filter_step(g.filter, s.measured, s.v1, m.velocity_inertial);
+      n.desired = rebase ? filter_at_rest(vd) : filter_step(g.filter, s.desired, vd1, vd);
+      ch.error_dot = n.desired.rate - n.measured.rate;
+      ch.error_ddot = filter_second_derivative(g.filter, n.desired, vd) -
+                      filter_second_derivative(g.filter, n.measured, m.velocity_inertial);
+    }
+  } else if (history >= 1) {
     const double h1 = t - s.t1;
     const Eigen::Vector3d e1 = vd1 - s.v1;
     ch.error_dot = (e - e1) / h1;

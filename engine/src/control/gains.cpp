@@ -76,6 +76,10 @@ Gains resolve_gains(const Controller& c, const Vehicle& v) {
   g.max_differential = c.max_differential;
   g.max_rotor_speed = c.max_rotor_speed;
   g.tilt_compensation = c.tilt_compensation;
+  g.derivative = c.derivative;
+  if (c.derivative == DerivativeKind::filtered) {
+    g.filter = discretise_derivative_filter(c.derivative_cutoff, c.derivative_damping, g.period);
+  }
   return g;
 }
 

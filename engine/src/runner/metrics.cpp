@@ -84,6 +84,14 @@ const std::vector<io::MetricSpec>& metric_specs() {
                        rule};
     v[saturation_fraction] = {"saturation_fraction", "1",
                               std::string("time mean of (motors at a voltage limit)/4") + rule};
+    v[command_chatter] = {
+        "command_chatter", "rad/s",
+        "RMS over the control updates after the first and the four rotors of the change of the "
+        "commanded rotor speed w_dk from one update to the next"};
+    v[saturated_update_fraction] = {
+        "saturated_update_fraction", "1",
+        "fraction of the control periods (update to next update) in which any motor is at a "
+        "voltage limit at one of the integrator steps"};
     v[failure_time] = {"failure_time", "s",
                        "time at which a failed flight stopped; NaN for a flight with status ok"};
     return v;
@@ -187,6 +195,11 @@ void MetricsAccumulator::on_start(const flight::StepSample& s) {
   last_position_ = s.position;
   last_yaw_ = s.euler.z();
   min_cos_tilt_ = cos_tilt(s);
+  // The flight checked the ratio before starting; a config it rejects never gets here.
+  ratio_ = flight::control_ratio(cfg_);
+  updates_ = saturated_updates_ = 0;
+  period_saturated_ = false;
+  command_jump_sq_ = 0.0;
 }
 
 void MetricsAccumulator::on_step(const flight::StepSample& s) {
@@ -210,6 +223,21 @@ void MetricsAccumulator::on_step(const flight::StepSample& s) {
   vd_prev_ = s.desired_velocity;
   last_position_ = s.position;
   last_yaw_ = s.euler.z();
+  // The sample after integrator step n = index_ - 1 carries the command of the update at step
+  // n - n % ratio; a new period begins when n % ratio == 0.
+  if ((index_ - 1) % static_cast<std::size_t>(ratio_) == 0) {
+    if (updates_ > 0) {
+      saturated_updates_ += period_saturated_ ? 1 : 0;
+      for (int k = 0; k < kRotors; ++k) {
+        const double d = s.rotor_speed_cmd[k] - last_command_[k];
+        command_jump_sq_ += d * d;
+      }
+    }
+    ++updates_;
+    period_saturated_ = false;
+    last_command_ = s.rotor_speed_cmd;
+  }
+  period_saturated_ = period_saturated_ || s.voltage_saturated > 0;
 }
 
 MetricValues MetricsAccumulator::finish(const flight::Outcome& own,
@@ -229,6 +257,14 @@ MetricValues MetricsAccumulator::finish(const flight::Outcome& own,
   m[int_rotor_speed_sq] = sum_[s_rotor_speed_sq];
   m[energy_J] = sum_[s_power];
   m[saturation_fraction] = sum_[s_saturation] / total_time_;
+  // The current (possibly partial) period counts; the first update has no predecessor.
+  const long periods = updates_;
+  const long saturated = saturated_updates_ + (period_saturated_ ? 1 : 0);
+  m[command_chatter] =
+      updates_ > 1 ? std::sqrt(command_jump_sq_ / (static_cast<double>(updates_ - 1) * kRotors))
+                   : kNaN;
+  m[saturated_update_fraction] =
+      periods > 0 ? static_cast<double>(saturated) / static_cast<double>(periods) : kNaN;
   m[failure_time] = ok ? kNaN : own.end_time;
   return m;
 }

@@ -117,6 +117,7 @@ TEST(Controller, HorizontalErrorsAreRotatedIntoTheHeadingFrame) {
 // midpoint convention (e_n - e_{n-1})/T and for e'' = 2 a.
 TEST(Controller, BackwardDifferencesAtTheControlRate) {
   Gains g = default_gains();
+  g.derivative = DerivativeKind::raw;
   g.velocity_x = {0.0, 0.0, 1.0};  // dw_x = e_ddot only
   g.max_differential = 1e9;
   const double T = g.period, a = 3.0, b = -0.7;
@@ -148,9 +149,13 @@ TEST(Controller, BackwardDifferencesAtTheControlRate) {
   EXPECT_EQ(s.updates, 5);
 }
 
-// A step of the reference (hover -> manoeuvre) with the vehicle at rest changes the P term only.
-TEST(Controller, SegmentSwitchDoesNotKickTheDerivatives) {
-  const Gains g = default_gains();
+// A step of the reference (hover -> manoeuvre) with the vehicle at rest changes the P term only,
+// whichever derivative estimate is used.
+class SegmentSwitch : public ::testing::TestWithParam<DerivativeKind> {};
+
+TEST_P(SegmentSwitch, DoesNotKickTheDerivatives) {
+  Gains g = default_gains();
+  g.derivative = GetParam();
   ControllerState s;
   Reference hover;
   hover.altitude = 1.0;
@@ -166,7 +171,37 @@ TEST(Controller, SegmentSwitchDoesNotKickTheDerivatives) {
   EXPECT_EQ(u2.channels.error_ddot.norm(), 0.0);
   // Within a segment a reference change does enter the derivative (derivative on the error).
   const Update u3 = update(g, u2.state, at(1.0), manoeuvre({-0.4, 0.5, 0.3}), 5 * g.period);
-  EXPECT_NEAR(u3.channels.error_dot.x(), 0.1 / g.period, tol(tl::kSecondDifference));
+  if (g.derivative == DerivativeKind::raw) {
+    EXPECT_NEAR(u3.channels.error_dot.x(), 0.1 / g.period, tol(tl::kSecondDifference));
+  } else {
+    // The filter's response to the 0.1 m/s change, ramped in over one period (first-order
+    // hold): positive, and below the raw difference it smooths.
+    EXPECT_GT(u3.channels.error_dot.x(), 0.0);
+    EXPECT_LT(u3.channels.error_dot.x(), 0.1 / g.period);
+    EXPECT_GT(u3.channels.error_ddot.x(), 0.0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Derivatives, SegmentSwitch,
+                         ::testing::Values(DerivativeKind::raw, DerivativeKind::filtered));
+
+// The filtered estimate keeps the sign conventions: a vehicle accelerating along +x (measured
+// velocity rising at a constant rate) has e' < 0 and a positive-x error still pitches forward.
+TEST(Controller, FilteredDerivativeSignsFollowTheMotion) {
+  const Gains g = default_gains();
+  ASSERT_EQ(g.derivative, DerivativeKind::filtered);  // the default
+  ControllerState s;
+  const double a = 0.5;  // m/s^2
+  Update u;
+  for (int n = 0; n < 200; ++n) {
+    const double t = n * g.period;
+    u = update(g, s, at(1.0, {a * t, 0.0, 0.0}), manoeuvre(Eigen::Vector3d::Zero()), t);
+    s = u.state;
+  }
+  // After 2 s (100 filter time constants) the filtered e' of a ramp is exactly -a, e'' zero.
+  EXPECT_NEAR(u.channels.error_dot.x(), -a, tol(tl::kFilteredDerivative));
+  EXPECT_NEAR(u.channels.error_ddot.x(), 0.0, tol(tl::kFilteredDerivative));
+  EXPECT_LT(u.channels.dw_x, 0.0);  // moving +x faster than desired: pitch back
 }
 
 TEST(Controller, SaturationsHold) {

@@ -8,6 +8,9 @@
 namespace quadmc {
 
 // 1: the engine of sessions 1-2 (raw-difference PDD2, scalar flight loop).
-inline constexpr int kNumericsVersion = 1;
+// 2: session 3: filtered-derivative PDD2 by default (controller.derivative, docs/controller.md);
+//    "raw" flights are unchanged bit for bit; new metrics command_chatter and
+//    saturated_update_fraction.
+inline constexpr int kNumericsVersion = 2;
 
 }  // namespace quadmc

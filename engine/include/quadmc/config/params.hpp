@@ -106,6 +106,15 @@ struct PDD2Gains {
   double kd = 0.0;
   double kdd = 0.0;
 };
+// How the horizontal PDD2 gets e' and e'' of the velocity error (docs/controller.md section 4).
+//   raw: backward divided differences at the control rate (the paper's PDD2; amplifies
+//        turbulence-driven velocity noise by ~4/T^2 at the Nyquist frequency);
+//   filtered: outputs of a second-order low-pass state-variable filter
+//        wf^2 / (s^2 + 2 zeta wf s + wf^2) run on the measured and the desired velocity
+//        (f' and f'' = wf^2 (V - f) - 2 zeta wf f'), discretised exactly for a velocity
+//        linear between updates.
+enum class DerivativeKind { raw, filtered };
+
 struct Controller {
   double rate_hz = 100.0;    // discrete update rate, zero-order hold between updates
   bool derive_gains = true;  // true: gains below are replaced by pole placement
@@ -128,6 +137,11 @@ struct Controller {
   // Divide the collective by sqrt(cos(theta) cos(gamma)) so the vertical thrust component does
   // not drop when the vehicle tilts (ours, docs/controller.md).
   bool tilt_compensation = true;
+  // Derivative estimate of the horizontal velocity loops (ours; the paper's is raw). Defaults
+  // from the sampled-loop margins and the turbulence chatter, docs/controller.md section 5.
+  DerivativeKind derivative = DerivativeKind::filtered;
+  double derivative_cutoff = 50.0;  // rad/s (wf), filtered only
+  double derivative_damping = 1.0;  // zeta, filtered only (1: critically damped, no overshoot)
 };
 
 enum class IntegratorKind { rk4, dopri5 };

@@ -35,7 +35,7 @@ struct Reference {
   int segment = 0;
 };
 
-// Everything the controller remembers between updates (the backward-difference history).
+// Everything the controller remembers between updates (the difference history, the filters).
 struct ControllerState {
   int history = 0;   // valid past samples (0, 1 or 2); derivatives need 1 (e_dot) or 2 (e_ddot)
   int segment = 0;   // reference segment of the previous update
@@ -45,14 +45,18 @@ struct ControllerState {
   Eigen::Vector3d vd1 = Eigen::Vector3d::Zero(), vd2 = Eigen::Vector3d::Zero();  // desired V
   double y1 = 0.0;                                                               // altitude at t1
   double yaw_e1 = 0.0;                                                           // yaw error at t1
+  // Derivative filters (derivative == filtered) of the measured and of the desired velocity at
+  // t1; the error's estimates are their differences (the filter is linear), so a re-based
+  // reference restarts only its own filter.
+  FilterState measured, desired;
 };
 
 // Channel outputs before mixing, for diagnostics and tests.
 struct Channels {
   double climb_rate_cmd = 0.0;  // m/s, desired V_y actually used (altitude loop or reference)
   Eigen::Vector3d error = Eigen::Vector3d::Zero();       // V_d - V, inertial
-  Eigen::Vector3d error_dot = Eigen::Vector3d::Zero();   // backward difference
-  Eigen::Vector3d error_ddot = Eigen::Vector3d::Zero();  // second backward difference
+  Eigen::Vector3d error_dot = Eigen::Vector3d::Zero();   // e' estimate (raw or filtered)
+  Eigen::Vector3d error_ddot = Eigen::Vector3d::Zero();  // e'' estimate (raw or filtered)
   double collective = 0.0;                      // rad/s, w_c after tilt compensation and limits
   double dw_x = 0.0, dw_z = 0.0, dw_yaw = 0.0;  // rad/s, after saturation
 };

@@ -3,6 +3,7 @@
 // (docs/controller.md) or taken as given by a study. Immutable during the flight.
 
 #include "quadmc/config/params.hpp"
+#include "quadmc/control/derivative.hpp"
 #include "quadmc/control/linearisation.hpp"
 
 namespace quadmc::control {
@@ -17,6 +18,8 @@ struct Gains {
   double max_differential = 60.0;                // rad/s
   double max_rotor_speed = 600.0;                // rad/s
   bool tilt_compensation = true;
+  DerivativeKind derivative = DerivativeKind::filtered;  // e', e'' of the velocity loops
+  DerivativeFilter filter;  // discretised at `period` (used when derivative == filtered)
 };
 
 // Pole placement on the hover linearisation of model (20). Throws std::invalid_argument (naming

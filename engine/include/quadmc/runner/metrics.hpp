@@ -37,6 +37,8 @@ enum Metric : std::size_t {
   int_rotor_speed_sq,
   energy_J,
   saturation_fraction,
+  command_chatter,
+  saturated_update_fraction,
   failure_time,
   kMetricCount
 };
@@ -109,6 +111,13 @@ class MetricsAccumulator final : public flight::Observer {
   Eigen::Vector3d vd_prev_ = Eigen::Vector3d::Zero();
   double last_yaw_ = 0.0;
   double min_cos_tilt_ = 1.0;  // cos of the largest tilt so far
+  // Per control update (every `ratio_` integrator steps, from the flight's own rule).
+  long ratio_ = 1;
+  long updates_ = 0;               // control periods begun so far
+  long saturated_updates_ = 0;     // of which with a motor at a voltage limit
+  bool period_saturated_ = false;  // the current period has had one
+  double command_jump_sq_ = 0.0;   // sum over updates 2.. and rotors of (w_cmd change)^2
+  RotorArray last_command_{};
 };
 
 // Wraps an angle difference into [-pi, pi].
