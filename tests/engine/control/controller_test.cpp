@@ -166,9 +166,10 @@ TEST_P(SegmentSwitch, DoesNotKickTheDerivatives) {
   EXPECT_EQ(u.channels.error_ddot.norm(), 0.0);
   ASSERT_LT(std::abs(g.velocity_x.kp * 0.5), g.max_differential);  // unsaturated
   EXPECT_NEAR(u.channels.dw_x, g.velocity_x.kp * -0.5, tol(tl::kRoundOff) * 100);
-  // The next update, same segment, reference still constant: derivatives stay zero.
+  // The next update, same segment, reference still constant: derivatives stay zero (the filter
+  // at rest to round-off: phi x + g0 x equals x to a few ulps, times wf^2 in e'').
   const Update u2 = update(g, u.state, at(1.0), manoeuvre({-0.5, 0.5, 0.3}), 4 * g.period);
-  EXPECT_EQ(u2.channels.error_ddot.norm(), 0.0);
+  EXPECT_NEAR(u2.channels.error_ddot.norm(), 0.0, tol(tl::kFilteredDerivative));
   // Within a segment a reference change does enter the derivative (derivative on the error).
   const Update u3 = update(g, u2.state, at(1.0), manoeuvre({-0.4, 0.5, 0.3}), 5 * g.period);
   if (g.derivative == DerivativeKind::raw) {

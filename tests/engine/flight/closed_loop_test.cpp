@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -27,13 +28,17 @@ struct FlightRun {
   Recorder rec;
 };
 
-// The three variants of one vehicle, flown once per test suite.
-std::map<std::string, FlightRun>& runs(const Inertia& inertia, const std::string& key) {
+// The three variants of one vehicle, flown once per test suite. Table I is the paper study's
+// (studies/paper-table1.json flies the paper's raw-difference PDD2); the default filtered
+// derivative is flown too (docs/controller.md sections 6 and 8).
+std::map<std::string, FlightRun>& runs(const Inertia& inertia, const std::string& key,
+                                       DerivativeKind derivative = DerivativeKind::raw) {
   static std::map<std::string, std::map<std::string, FlightRun>> cache;
   auto& r = cache[key];
   if (r.empty()) {
     FlightConfig cfg;
     cfg.vehicle.inertia = inertia;
+    cfg.controller.derivative = derivative;
     const std::pair<const char*, Factors> variants[] = {{"simplified", testing::simplified()},
                                                         {"no_friction", testing::no_friction()},
                                                         {"full", testing::full()}};
@@ -49,6 +54,9 @@ std::map<std::string, FlightRun>& paper_runs() {
 }
 std::map<std::string, FlightRun>& remapped_runs() {
   return runs(Inertia{0.081, 0.142, 0.081}, "remapped");
+}
+std::map<std::string, FlightRun>& filtered_runs() {
+  return runs(Inertia{}, "paper, filtered", DerivativeKind::filtered);
 }
 
 // e_k by the trapezoidal rule over the common 1 ms grid, including t = 0 (both at rest).
@@ -67,10 +75,14 @@ RotorArray table_error(const Recorder& base, const Recorder& variant) {
   return e;
 }
 
-class ClosedLoop : public ::testing::TestWithParam<const char*> {};
+class ClosedLoop : public ::testing::TestWithParam<std::tuple<const char*, DerivativeKind>> {};
 
 TEST_P(ClosedLoop, PaperScenarioHoverTrackNoCrash) {
-  const FlightRun& run = paper_runs().at(GetParam());
+  const auto [variant, derivative] = GetParam();
+  const FlightRun& run =
+      (derivative == DerivativeKind::raw ? paper_runs() : filtered_runs()).at(variant);
+  const std::string name =
+      std::string(variant) + (derivative == DerivativeKind::raw ? " raw" : " filtered");
   ASSERT_EQ(run.outcome.status, Status::ok) << run.outcome.message;
   ASSERT_EQ(run.rec.samples.size(), 25000u);
   double sq = 0.0;
@@ -80,7 +92,7 @@ TEST_P(ClosedLoop, PaperScenarioHoverTrackNoCrash) {
   for (const auto& s : run.rec.samples) {
     // Hovering at 1 m by t = 5 s, within 2 cm over the last second of the hover phase.
     if (s.t >= 4.0 && s.t <= 5.0) {
-      ASSERT_NEAR(s.position.y(), 1.0, tl::kHoverAltitude) << GetParam() << " t = " << s.t;
+      ASSERT_NEAR(s.position.y(), 1.0, tl::kHoverAltitude) << name << " t = " << s.t;
     }
     if (s.t > 6.0) {
       sq += (s.velocity_inertial - s.desired).squaredNorm();
@@ -90,13 +102,16 @@ TEST_P(ClosedLoop, PaperScenarioHoverTrackNoCrash) {
     if (lifted) min_y_airborne = std::min(min_y_airborne, s.position.y());
   }
   const double rms = std::sqrt(sq / static_cast<double>(n));
-  std::printf("[ tracking ] %-12s RMS |V - V_d| over t in (6, 25] s = %.4f m/s\n", GetParam(), rms);
-  EXPECT_LT(rms, tl::kTrackingRms) << GetParam();
+  std::printf("[ tracking ] %-22s RMS |V - V_d| over t in (6, 25] s = %.4f m/s\n", name.c_str(),
+              rms);
+  EXPECT_LT(rms, tl::kTrackingRms) << name;
   EXPECT_GT(min_y_airborne, 0.0);  // never touched down again
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, ClosedLoop,
-                         ::testing::Values("simplified", "no_friction", "full"));
+                         ::testing::Combine(::testing::Values("simplified", "no_friction", "full"),
+                                            ::testing::Values(DerivativeKind::raw,
+                                                              DerivativeKind::filtered)));
 
 void print_table(const char* title, const RotorArray& e1, const RotorArray& e2) {
   std::printf("[ Table I ] %s: e_k = int_0^25 (w_k^(20) - w_k^(variant))^2 dt  [rad^2/s]\n", title);
@@ -132,6 +147,10 @@ TEST(TableI, FullModelDiffersMoreThanNoFrictionPaperInertia) {
 
 TEST(TableI, FullModelDiffersMoreThanNoFrictionRemappedInertia) {
   check_table(remapped_runs(), "remapped inertia Ixx=Izz=0.081, Iyy=0.142");
+}
+
+TEST(TableI, FullModelDiffersMoreThanNoFrictionFilteredDerivative) {
+  check_table(filtered_runs(), "paper inertia, filtered derivative (default controller)");
 }
 
 }  // namespace

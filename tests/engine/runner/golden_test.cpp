@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "quadmc/io/results.hpp"
+#include "quadmc/study/study.hpp"
 #include "support/tolerance.hpp"
 
 namespace quadmc::runner {
@@ -53,6 +54,23 @@ std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
     rows.push_back(cells);
   }
   return rows;
+}
+
+// Which derivative each shipped study flies (docs/controller.md section 8): the paper study keeps
+// the paper's raw differences so Table I is reproduced; every other study flies the default
+// filtered derivative.
+TEST(Golden, PaperStudyFliesTheRawDerivativeTheOthersTheFilteredOne) {
+  const fs::path studies = fs::path(QUADMC_SOURCE_DIR) / "studies";
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator(studies)) {
+    if (entry.path().extension() != ".json") continue;
+    const study::Study s = study::load_study(entry.path());
+    const bool paper = entry.path().stem() == "paper-table1";
+    EXPECT_EQ(s.base.controller.derivative, paper ? DerivativeKind::raw : DerivativeKind::filtered)
+        << entry.path();
+    ++seen;
+  }
+  EXPECT_GE(seen, 6);
 }
 
 TEST(Golden, PaperStudyMatchesTheCommittedMetrics) {
