@@ -57,12 +57,14 @@ inline constexpr double kDrydenCorrelation = 0.025;
 // exponential (Pade, ~1e-15 relative) and ~200 recursion steps of O(1)..O(wf^2) terms remain;
 // 1e-9 (absolute, in the derivative's units) leaves a margin of ~1e3 over the measured residual.
 inline constexpr double kFilteredDerivative = 1e-9;
-// Acceptance bounds of a controlled flight in light turbulence (issue 10, docs/controller.md):
-// the 95th percentile of the per-update rotor-speed command jump, and the fraction of airborne
-// integrator steps with a motor at a voltage limit. 20 rad/s is three times the ~7 rad/s speed
-// error the 3.5 V hover headroom absorbs (so only rare jumps saturate); 2 % bounds the time
-// without control authority. Measured on the test flight: filtered 3-4 rad/s and 0-1 %, raw
-// ~100 rad/s and ~35 %, so neither side sits near the bound.
+// Acceptance bounds of a controlled flight in turbulence (issue 10, docs/controller.md): the
+// 95th percentile of the per-update rotor-speed command jump, and the airborne time mean of the
+// fraction of motors at a voltage limit. 20 rad/s is three times the ~7 rad/s speed error the
+// 3.5 V hover headroom absorbs (so only rare jumps saturate); 2 % bounds the time without control
+// authority (the issue's target for the study's median, take-off included). The same
+// configuration (W20 4.95 m/s, the Fig. 4 gusts, full model) over four turbulence seeds with the
+// CLI: filtered saturation_fraction 1.2-2.0 % with take-off (~0.4-1.2 % airborne),
+// command_chatter 3.1-4.4 rad/s; raw 23-44 % and 36-51 rad/s: neither side near the bounds.
 inline constexpr double kChatterJumpP95 = 20.0;
 inline constexpr double kAirborneSaturation = 0.02;
 // Quasi-steady current vs the sub-stepped L di/dt reference: the torque lags by L/R = 25 us

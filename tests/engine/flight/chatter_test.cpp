@@ -17,8 +17,8 @@ namespace {
 
 namespace tl = test::tolerance;
 
-// Per-update command jumps (every rotor) and the fraction of integrator steps after take-off
-// (t > 2 s) with a motor at a voltage limit.
+// Per-update command jumps (every rotor) and, after take-off (t > 2 s), the time mean of the
+// fraction of motors at a voltage limit (saturation_fraction's integrand, docs/metrics.md).
 class ChatterMeter : public Observer {
  public:
   ChatterMeter(long ratio, double vmax) : ratio_(ratio), vmax_(vmax) {}
@@ -34,16 +34,16 @@ class ChatterMeter : public Observer {
     }
     if (s.t > 2.0) {
       ++airborne;
-      bool sat = false;
-      for (double u : s.motor_voltage) sat = sat || u <= 0.0 || u >= vmax_;
-      saturated += sat ? 1 : 0;
+      for (double u : s.motor_voltage) saturated += (u <= 0.0 || u >= vmax_) ? 1 : 0;
     }
   }
   double p95() {
     std::sort(jumps.begin(), jumps.end());
     return jumps[static_cast<std::size_t>(0.95 * static_cast<double>(jumps.size() - 1))];
   }
-  double saturated_fraction() const { return static_cast<double>(saturated) / airborne; }
+  double saturated_fraction() const {
+    return static_cast<double>(saturated) / (static_cast<double>(kRotors) * airborne);
+  }
 
   std::vector<double> jumps;
   long airborne = 0, saturated = 0;
@@ -64,7 +64,8 @@ struct Measured {
 Measured fly_turbulent(DerivativeKind kind) {
   FlightConfig cfg;  // the paper's gusts (up to 4.5 m/s), 25 s
   cfg.wind.turbulence.enabled = true;
-  cfg.wind.turbulence.w20 = 7.7;  // MIL-F-8785C "light" (15 kt)
+  // The factor-ablation study's median W20 (lognormal mu 1.6): e^1.6 = 4.95 m/s.
+  cfg.wind.turbulence.w20 = 4.953;
   cfg.controller.derivative = kind;
   random::Stream turbulence(20240602, 0, random::Purpose::turbulence);
   ChatterMeter meter(control_ratio(cfg), cfg.motor.voltage_max);

@@ -74,6 +74,27 @@ TEST(Metrics, OwnIntegralsOfConstantsAreExact) {
   for (std::size_t j = 0; j < kDifferenceMetrics; ++j) EXPECT_EQ(v[j], 0.0) << j;
 }
 
+// Chatter metrics on a known command sequence at the flight's update rule (every 10 integrator
+// steps of 1 ms at 100 Hz): the command alternates by +-5 rad/s on every rotor at every update, so
+// its RMS change is exactly 5; a motor touches a voltage limit in 2 of the 10 periods.
+TEST(Metrics, CommandChatterAndSaturatedUpdatesCountControlPeriods) {
+  FlightConfig cfg;  // dt 1 ms, 100 Hz: ratio 10
+  const double h = cfg.integrator.dt;
+  const Synthetic s{h, 100, [h](double t, StepSample& x) {
+                      const long step = std::lround(t / h) - 1;  // the step this sample ends
+                      const long update = step < 0 ? 0 : step / 10;
+                      const double w = 200.0 + 5.0 * static_cast<double>(update % 2);
+                      x.rotor_speed_cmd = {w, w, w, w};
+                      x.voltage_saturated = (step == 14 || step == 47) ? 1 : 0;  // periods 1, 4
+                    }};
+  MetricsAccumulator m(cfg, nullptr);
+  fly_synthetic(s, {&m});
+  const auto v = m.finish(ok_outcome(0.1), Status::ok);
+  EXPECT_NEAR(v[command_chatter], 5.0, quadmc::test::tol(tol::kRoundOff));
+  EXPECT_EQ(v[saturated_update_fraction], 0.2);
+  EXPECT_EQ(metric_specs()[command_chatter].units, "rad/s");
+}
+
 // e = integral of (k t)^2 = k^2 T^3 / 3; the trapezoid rule's error is k^2 T h^2 / 6 exactly
 // (second derivative constant), so halving h divides it by 4.
 TEST(Metrics, DifferenceIntegralIsTrapezoidWithSecondOrderError) {
