@@ -61,7 +61,10 @@ TEST(StudyFiles, ThePaperStudyIsTheTableOneCase) {
   const Factors full = s.variants[s.variant_index("full")].factors;
   EXPECT_TRUE(full.gyro && full.centripetal && full.drag && full.wind && !full.rotor_inertia);
   EXPECT_EQ(s.outputs.trajectory_samples, std::vector<std::uint64_t>{0});
-  EXPECT_EQ(config::to_json(s.base), config::to_json(FlightConfig{}));  // the paper's defaults
+  // The paper's defaults, with the paper's raw-difference PDD2 (docs/controller.md section 8).
+  FlightConfig paper;
+  paper.controller.derivative = DerivativeKind::raw;
+  EXPECT_EQ(config::to_json(s.base), config::to_json(paper));
 }
 
 TEST(StudyFiles, InertiaSweepFliesBothLayoutsAtEveryRotorInertia) {
