@@ -171,6 +171,12 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
         break;
       }
     }
+    // A vehicle still resting on the ground at the end flew nothing: not "ok".
+    if (outcome.status == Status::ok && ground.on_ground) {
+      outcome.status = Status::grounded;
+      outcome.message =
+          "never left the ground in " + std::to_string(t) + " s (thrust never exceeded the weight)";
+    }
   } catch (const std::exception& e) {
     outcome.status = Status::error;
     outcome.message = std::string(e.what()) + " (at t = " + std::to_string(t) + " s)";

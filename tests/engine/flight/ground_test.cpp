@@ -49,7 +49,7 @@ TEST(Ground, ThrustBelowWeightStaysAtRestInClosedLoop) {
   cfg.controller.max_rotor_speed = 0.95 * control::linearise_hover(cfg.vehicle).hover_speed;
   Recorder rec;
   const Outcome o = testing::fly_recorded(cfg, testing::full(), rec);
-  EXPECT_EQ(o.status, Status::ok) << o.message;
+  EXPECT_EQ(o.status, Status::grounded) << o.message;  // never lifted off: not "ok"
   ASSERT_EQ(rec.samples.size(), 8000u);
   for (const auto& s : rec.samples) {
     ASSERT_EQ(s.position, Eigen::Vector3d::Zero()) << "t = " << s.t;

@@ -20,9 +20,10 @@ enum class Status : int {
   crashed = 3,        // touched the ground after lift-off
   timeout = 4,        // wall-time limit passed (set by the runner's limit)
   error = 5,          // an exception inside the flight (message says which)
+  grounded = 6,       // never left the ground: thrust never exceeded the weight
 };
-inline constexpr const char* kStatusNames[] = {"ok",      "diverged", "tilt_exceeded",
-                                               "crashed", "timeout",  "error"};
+inline constexpr const char* kStatusNames[] = {"ok",      "diverged", "tilt_exceeded", "crashed",
+                                               "timeout", "error",    "grounded"};
 
 // Everything an observer may want at one instant (after the step that ends at t).
 struct StepSample {
