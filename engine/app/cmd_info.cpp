@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "quadmc/io/durable.hpp"
 #include "quadmc/io/results.hpp"
 #include "quadmc/runner/info.hpp"
 
@@ -17,7 +18,16 @@ void add_info_command(CLI::App& app) {
   cmd->add_option("results", *file, "Results file (.h5 or .h5.partial)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->callback([file] { runner::print_info(io::read_results(*file), std::cout); });
+  cmd->callback([file] {
+    const std::string suffix = ".partial";
+    const std::string& f = *file;
+    if (f.size() > suffix.size() && f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0)
+      if (const auto who = io::OutputLock::holder(f.substr(0, f.size() - suffix.size()));
+          !who.empty())
+        std::cerr << "note: " << f << " is being written by a running quadmc (" << who << ")\n";
+    io::probe_results(f);
+    runner::print_info(io::read_results(f), std::cout);
+  });
 }
 
 }  // namespace quadmc::app

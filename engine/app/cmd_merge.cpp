@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "quadmc/io/durable.hpp"
 #include "quadmc/io/results.hpp"
 
 namespace quadmc::app {
@@ -20,12 +21,15 @@ void add_merge_command(CLI::App& app) {
   quadmc run STUDY.json -o s1.h5 --shard 1/2     # machine 2
   quadmc merge s0.h5 s1.h5 -o all.h5
 
-The inputs must come from the same study (study_sha256) and engine build, with no run in two
-inputs and every run in one; the datasets of the result equal those of a single-machine run.)");
+The inputs must be complete (no .partial: finish a shard with --resume first) and undamaged, come
+from the same study (study_sha256) and engine build, with no run in two inputs and every run in
+one; the datasets of the result equal those of a single-machine run.)");
   cmd->add_option("inputs", a->inputs, "Shard results files")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", a->output, "Merged results file")->required();
   cmd->add_flag("--force", a->force, "Replace an existing output");
   cmd->callback([a] {
+    if (a->output.empty()) throw std::runtime_error("-o is empty: give the merged file to write");
+    const io::OutputLock lock(a->output);
     if (std::filesystem::exists(a->output) && !a->force)
       throw std::runtime_error(a->output + " exists: use --force to replace it");
     std::vector<std::filesystem::path> in(a->inputs.begin(), a->inputs.end());

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "quadmc/config/numerics.hpp"
 #include "quadmc/runner/rerun.hpp"
 
 namespace quadmc::app {
@@ -16,7 +17,8 @@ void add_rerun_command(CLI::App& app) {
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "rerun",
-      "Fly one sample again from a results file, check its metrics bit for bit, and "
+      "Fly one sample again from a results file, check its metrics (bit for bit under the same "
+      "numerics version), and "
       "write its full trajectories");
   cmd->footer(R"(Examples:
   quadmc rerun results/paper-table1.h5 --sample 0 -o sample0.h5 --csv sample0/
@@ -24,7 +26,9 @@ void add_rerun_command(CLI::App& app) {
 
 The study is rebuilt from the canonical JSON stored in the file. The reference variant is flown
 too whenever difference metrics need it. Exit status 1 (naming each metric) when any stored
-metric or status differs from the rerun.)");
+metric or status differs from the rerun: bit for bit for a file of this engine's numerics
+version, within a documented tolerance (and saying so) for a file of another numerics version
+(schemas/results.md, "Numerics policy").)");
   cmd->add_option("results", a->results, "Results file")->required()->check(CLI::ExistingFile);
   cmd->add_option("--sample", a->sample, "Sample index K")->required();
   cmd->add_option("--variant", a->variant, "Only this variant (default: all)");
@@ -43,10 +47,17 @@ metric or status differs from the rerun.)");
     o.decimation = a->decimation;
     o.force = a->force;
     const auto r = runner::rerun(a->results, o);
+    if (!r.bit_exact)
+      std::cout << "NOTE: " << a->results << " was written by numerics version "
+                << r.stored_numerics << "; this engine is numerics version " << kNumericsVersion
+                << ". Metrics are compared within a relative tolerance of "
+                << runner::kCrossNumericsRelative << " (absolute " << runner::kCrossNumericsAbsolute
+                << "), not bit for bit (schemas/results.md, \"Numerics policy\").\n";
     for (const auto& m : r.mismatches) std::cout << "MISMATCH " << m << "\n";
     std::cout << "sample " << a->sample << ": " << r.compared.size() << " variants compared, "
-              << (r.mismatches.empty() ? "every metric identical bit for bit"
-                                       : std::to_string(r.mismatches.size()) + " differences")
+              << (!r.mismatches.empty() ? std::to_string(r.mismatches.size()) + " differences"
+                  : r.bit_exact         ? "every metric identical bit for bit"
+                                        : "every metric within the cross-numerics tolerance")
               << "; trajectories in " << a->output << "\n";
     if (!r.mismatches.empty()) throw CLI::RuntimeError(kExitRunFailures);
   });

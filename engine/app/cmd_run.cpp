@@ -10,10 +10,11 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-// First Ctrl-C: stop cleanly (flush, keep the partial file). A second one kills as usual.
-extern "C" void on_sigint(int) {
+// First Ctrl-C or SIGTERM: stop cleanly (flush, keep the partial file). A second one kills as
+// usual.
+extern "C" void on_interrupt(int sig) {
   g_interrupted.store(true);
-  std::signal(SIGINT, SIG_DFL);
+  std::signal(sig, SIG_DFL);
 }
 
 struct RunArgs {
@@ -43,11 +44,13 @@ int run(const RunArgs& a, const std::string& command_line) {
   o.flush_samples = a.flush_every;
   o.interrupt = &g_interrupted;
   struct sigaction sa {};
-  sa.sa_handler = on_sigint;
+  sa.sa_handler = on_interrupt;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
   const auto r = runner::run_study(s, o);
   std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (r.interrupted) {
     std::cerr << "quadmc run: interrupted; finished samples are saved in " << r.partial.string()
               << "\nresume with:\n  " << command_line << " --resume\n";
@@ -76,8 +79,10 @@ void add_run_command(CLI::App& app) {
   quadmc merge part0.h5 part1.h5 -o all.h5
 
 Results are written to NAME.h5.partial and renamed to NAME.h5 when complete. Exit status:
-0 all runs flew the whole scenario, 1 some runs failed (recorded in the file), 2 bad input,
-130 interrupted (resume with --resume).)");
+0 all runs flew the whole scenario, 1 some runs failed (recorded in the file), 2 bad input or
+the results could not be written (disk full: the partial file is kept, free space and --resume;
+another run holds the output: its pid and host are named), 130 interrupted by Ctrl-C or SIGTERM
+(resume with --resume).)");
   cmd->add_option("study", args->study, "Study file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("-o,--output", args->output, "Results file to write (NAME.h5)")->required();
   cmd->add_option("--threads", args->threads, "Worker threads (0: all cores)")

@@ -1,6 +1,9 @@
 #include "quadmc/io/h5.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 
 namespace quadmc::io::h5 {
@@ -8,6 +11,9 @@ namespace {
 
 void silence_hdf5() {
   static const bool once = [] {
+    // No cleanup at exit: HDF5 1.10 crashes there (H5F__close_cb) on a file whose close failed,
+    // e.g. on a full disk. Every file we write is closed, checked, before we exit.
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();
@@ -42,6 +48,24 @@ Handle attribute_for_write(hid_t obj, const std::string& name, hid_t type, hid_t
                 "attribute " + name);
 }
 
+// HDF5 1.8 object format (not 1.10+: its superblock marks a file open for writing, so a killed
+// writer's partial file could not be reopened without h5clear), file close "semi".
+Handle file_access() {
+  Handle fapl = plist(H5P_FILE_ACCESS);
+  check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18), "format bounds");
+  check(H5Pset_fclose_degree(fapl, H5F_CLOSE_SEMI), "close degree");
+  return fapl;
+}
+
+herr_t innermost(unsigned n, const H5E_error2_t* e, void* out) {
+  auto& s = *static_cast<std::string*>(out);
+  // The innermost entry is the first walked upward; an entry naming errno wins over it.
+  const std::string desc = e->desc ? e->desc : "";
+  if (n == 0 || (desc.find("errno") != std::string::npos && s.find("errno") == std::string::npos))
+    s = desc;
+  return 0;
+}
+
 Handle open_attr(hid_t obj, const std::string& name) {
   return Handle(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose, "attribute " + name);
 }
@@ -49,7 +73,23 @@ Handle open_attr(hid_t obj, const std::string& name) {
 }  // namespace
 
 Handle::Handle(hid_t id, Closer close, const std::string& what) : id_(id), close_(close) {
-  if (id < 0) throw Error("HDF5: cannot open or create " + what);
+  if (id < 0) {
+    const auto d = error_detail();
+    throw Error("HDF5: cannot open or create " + what + (d.empty() ? "" : " (" + d + ")"));
+  }
+}
+
+void Handle::close(const std::string& what) {
+  if (id_ < 0) return;
+  const hid_t id = id_;
+  id_ = -1;
+  check(close_ ? close_(id) : 0, "close " + what);
+}
+
+std::string error_detail() {
+  std::string s;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost, &s);
+  return s;
 }
 
 Handle& Handle::operator=(Handle&& o) noexcept {
@@ -68,7 +108,10 @@ void Handle::reset() {
 }
 
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw Error("HDF5: failed: " + what);
+  if (status < 0) {
+    const auto d = error_detail();
+    throw Error("HDF5: failed: " + what + (d.empty() ? "" : " (" + d + ")"));
+  }
 }
 
 Handle create_file(const std::filesystem::path& p) {
@@ -77,19 +120,44 @@ Handle create_file(const std::filesystem::path& p) {
   // Creation order tracked so groups list children in the order written (h5dump reads naturally).
   check(H5Pset_link_creation_order(fcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED),
         "creation order");
-  return Handle(H5Fcreate(p.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT), H5Fclose,
-                "file " + p.string());
+  Handle fapl = file_access();
+  // Built in memory, written to `p` whole when closed: a full disk then fails the close (an
+  // error), never an operation half-way (HDF5 1.10 can crash inside H5Ocopy when its metadata
+  // cache cannot write).
+  check(H5Pset_fapl_core(fapl, 1 << 20, true), "in-memory file driver");
+  return Handle(H5Fcreate(p.c_str(), H5F_ACC_EXCL, fcpl, fapl), H5Fclose, "file " + p.string());
 }
 
 Handle open_file(const std::filesystem::path& p, bool writable) {
   silence_hdf5();
-  if (!std::filesystem::exists(p)) throw Error("no such file: " + p.string());
-  return Handle(H5Fopen(p.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose,
-                "file " + p.string() + " (not an HDF5 file, or damaged)");
+  std::error_code ec;
+  if (!std::filesystem::exists(p, ec)) throw Error("no such file: " + p.string());
+  if (std::filesystem::is_directory(p, ec)) throw Error(p.string() + " is a directory, not a file");
+  if (access(p.c_str(), writable ? R_OK | W_OK : R_OK) != 0)
+    throw Error("cannot " + std::string(writable ? "write " : "read ") + p.string() + ": " +
+                std::strerror(errno));
+  Handle fapl = file_access();
+  const hid_t id = H5Fopen(p.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl);
+  if (id < 0) {
+    const auto d = error_detail();
+    // HDF5 locks a file while a process has it open for writing: say so rather than "damaged".
+    if (d.find("lock") != std::string::npos)
+      throw Error(p.string() +
+                  " is open for writing by another process (a running `quadmc run`?): wait for "
+                  "it to finish (" +
+                  d + ")");
+    throw Error("cannot open " + p.string() + ": not an HDF5 file, or damaged" +
+                (d.empty() ? "" : " (" + d + ")"));
+  }
+  return Handle(id, H5Fclose, "file " + p.string());
 }
 
 void flush(hid_t file) {
   check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+  void* handle = nullptr;
+  check(H5Fget_vfd_handle(file, H5P_DEFAULT, &handle), "file descriptor");
+  if (fsync(*static_cast<int*>(handle)) != 0)
+    throw Error(std::string("fsync of results file failed: ") + std::strerror(errno));
 }
 
 Handle create_group(hid_t parent, const std::string& name) {
@@ -163,6 +231,7 @@ Handle create_dataset(hid_t parent, const std::string& name, hid_t type, std::ui
     check(H5Pset_chunk(dcpl, rank, chunk), "chunks of " + name);
     check(H5Pset_shuffle(dcpl), "shuffle of " + name);
     check(H5Pset_deflate(dcpl, static_cast<unsigned>(storage.deflate_level)), "deflate " + name);
+    check(H5Pset_fletcher32(dcpl), "checksum of " + name);
   }
   return Handle(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
                 H5Dclose, "dataset " + name);
@@ -208,6 +277,18 @@ std::vector<std::uint64_t> shape(hid_t dset) {
   return {dims, dims + rank};
 }
 
+void expect_shape(hid_t dset, const std::string& name, const std::vector<std::uint64_t>& want) {
+  const auto got = shape(dset);
+  if (got == want) return;
+  auto str = [](const std::vector<std::uint64_t>& v) {
+    std::string s = "(";
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+    return s + ")";
+  };
+  throw Error("dataset " + name + " has shape " + str(got) + ", expected " + str(want) +
+              " (damaged or inconsistent file)");
+}
+
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& v,
                    std::size_t length, const Storage& storage) {
   Handle t = string_type(length);
@@ -218,11 +299,19 @@ void write_strings(hid_t parent, const std::string& name, const std::vector<std:
   if (!v.empty()) write_rows(d, t, 0, v.size(), 1, buf.data());
 }
 
-std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
+std::vector<std::string> read_strings(hid_t parent, const std::string& name,
+                                      std::optional<std::uint64_t> rows) {
   Handle d = open_dataset(parent, name);
   Handle ft(H5Dget_type(d), H5Tclose, "type of " + name);
+  if (H5Tget_class(ft) != H5T_STRING || H5Tis_variable_str(ft) > 0)
+    throw Error("dataset " + name + " is not a fixed-length string column");
   const std::size_t length = H5Tget_size(ft);
-  const auto n = shape(d).at(0);
+  const auto sh = shape(d);
+  if (sh.size() != 1 || (rows && sh[0] != *rows))
+    throw Error("dataset " + name + " has " + (sh.empty() ? "no" : std::to_string(sh[0])) +
+                " rows" + (rows ? ", expected " + std::to_string(*rows) : std::string()) +
+                " (damaged or inconsistent file)");
+  const auto n = sh[0];
   Handle t = string_type(length);
   std::vector<char> buf(n * length, '\0');
   if (n) check(H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), "read " + name);

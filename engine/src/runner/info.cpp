@@ -5,16 +5,22 @@
 #include <map>
 #include <ostream>
 
+#include "quadmc/io/sha256.hpp"
+
 namespace quadmc::runner {
 
 void print_info(const io::Results& r, std::ostream& os) {
   const std::size_t V = r.variants.size();
   os << "study        " << r.study_name << "\n"
-     << "format       " << io::kFormatName << " v" << r.format_version << ", engine "
-     << r.engine_version << " (" << r.git_commit << ")\n"
+     << "format       " << io::kFormatName << " v" << r.format_version << ", numerics v"
+     << r.numerics_version << ", engine " << r.engine_version << " (" << r.git_commit << ")\n"
      << "created      " << r.created_utc << "\n"
      << "seed         " << r.seed << "\n"
-     << "study_sha256 " << r.study_sha256 << "\n"
+     << "study_sha256 " << r.study_sha256
+     << (io::sha256_hex(r.study_json) == r.study_sha256
+             ? ""
+             : "  DAMAGED: does not match the stored study_json")
+     << "\n"
      << "shard        " << r.shard << (r.complete ? "" : " (incomplete)") << "\n"
      << "samples      " << r.sample_count << "\n"
      << "variants     " << V << " (reference: " << r.variants.at(r.reference_variant).name << ")\n";
@@ -30,6 +36,13 @@ void print_info(const io::Results& r, std::ostream& os) {
     os << "parameters   " << r.params.size() << "\n";
     for (const auto& p : r.params) os << "  " << p.describe << "\n";
   }
+  if (const auto bad = io::damaged_samples(r); !bad.empty()) {
+    os << "DAMAGED      " << bad.size() << " finished samples fail their checksum:";
+    for (std::size_t i = 0; i < bad.size() && i < 20; ++i) os << " " << bad[i];
+    os << (bad.size() > 20 ? " ..." : "")
+       << (r.complete ? " (run the study again)\n"
+                      : " (`quadmc run ... --resume` flies them again)\n");
+  }
   std::uint64_t done = 0;
   std::map<std::int32_t, std::uint64_t> counts;
   for (std::uint64_t k = 0; k < r.run_count(); ++k) {
@@ -37,15 +50,29 @@ void print_info(const io::Results& r, std::ostream& os) {
     if (r.done[k]) ++counts[r.status[k]];
   }
   os << "runs         " << r.run_count() << " (" << done << " done)\n";
-  for (const auto& [st, n] : counts) {
-    const std::string name = st >= 0 && static_cast<std::size_t>(st) < r.status_names.size()
-                                 ? r.status_names[st]
-                                 : std::to_string(st);
-    os << "  " << name << ": " << n << "\n";
+  auto status_name = [&](std::int32_t st) {
+    return st >= 0 && static_cast<std::size_t>(st) < r.status_names.size() ? r.status_names[st]
+                                                                           : std::to_string(st);
+  };
+  for (const auto& [st, n] : counts) os << "  " << status_name(st) << ": " << n << "\n";
+  char buf[128];
+  // Every failed run (done, status not ok): sample, variant, status, message.
+  std::uint64_t failed = 0;
+  for (std::uint64_t k = 0; k < r.run_count(); ++k) failed += r.done[k] && r.status[k] != 0;
+  if (failed) {
+    os << "failed runs  " << failed << "\n";
+    std::snprintf(buf, sizeof buf, "  %8s  %-16s %-14s ", "sample", "variant", "status");
+    os << buf << "message\n";
+    for (std::uint64_t k = 0; k < r.run_count(); ++k) {
+      if (!r.done[k] || r.status[k] == 0) continue;
+      std::snprintf(buf, sizeof buf, "  %8llu  %-16s %-14s ",
+                    static_cast<unsigned long long>(r.sample_id[k]),
+                    r.variants.at(r.variant_id[k]).name.c_str(), status_name(r.status[k]).c_str());
+      os << buf << r.message[k] << "\n";
+    }
   }
   // Mean of each metric per variant over done runs with status ok and a finite value.
   os << "metric means per variant (runs with status ok)\n";
-  char buf[64];
   std::snprintf(buf, sizeof buf, "  %-26s", "metric");
   os << buf;
   for (const auto& v : r.variants) {

@@ -1,9 +1,13 @@
 #include "quadmc/runner/rerun.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
+#include "quadmc/config/numerics.hpp"
+#include "quadmc/io/durable.hpp"
 #include "quadmc/io/results.hpp"
 #include "quadmc/io/sha256.hpp"
 #include "quadmc/runner/metrics.hpp"
@@ -24,11 +28,22 @@ bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
 
+bool within_tolerance(double stored, double rerun) {
+  if (std::isnan(stored) || std::isnan(rerun)) return std::isnan(stored) && std::isnan(rerun);
+  if (stored == rerun) return true;  // also equal infinities
+  return std::fabs(stored - rerun) <=
+         kCrossNumericsRelative * std::max(std::fabs(stored), std::fabs(rerun)) +
+             kCrossNumericsAbsolute;
+}
+
 }  // namespace
 
 RerunReport rerun(const fs::path& results, const RerunOptions& o) {
+  if (o.output.empty()) throw std::runtime_error("-o is empty: give the file to write");
+  const io::OutputLock lock(o.output);
   if (fs::exists(o.output) && !o.force)
     throw std::runtime_error(o.output.string() + " exists: use --force to replace it");
+  io::probe_results(results);
   const io::Results stored = io::read_results(results);
   const std::uint64_t k = o.sample;
   if (k >= stored.sample_count)
@@ -37,6 +52,8 @@ RerunReport rerun(const fs::path& results, const RerunOptions& o) {
   if (!stored.sample_done(k))
     throw std::runtime_error("sample " + std::to_string(k) + " was not run in " + results.string() +
                              " (another shard, or an unfinished run)");
+  const auto damaged = io::damaged_samples(stored);
+  const bool sample_damaged = std::find(damaged.begin(), damaged.end(), k) != damaged.end();
   const study::Study s = study::parse_study(nlohmann::json::parse(stored.study_json));
   if (io::sha256_hex(s.canonical.dump()) != stored.study_sha256)
     throw std::runtime_error("the study stored in " + results.string() +
@@ -55,6 +72,14 @@ RerunReport rerun(const fs::path& results, const RerunOptions& o) {
   if (!rows) throw std::runtime_error("rerun interrupted");
 
   RerunReport report;
+  report.stored_numerics = stored.numerics_version;
+  report.bit_exact = stored.numerics_version == kNumericsVersion;
+  if (sample_damaged)
+    report.mismatches.push_back("sample " + std::to_string(k) +
+                                ": the stored rows fail their checksum (damaged or edited file)");
+  const auto same = [&](double a, double b) {
+    return report.bit_exact ? same_bits(a, b) : within_tolerance(a, b);
+  };
   std::vector<std::size_t> idx;
   for (const auto& spec : stored.metric_specs) idx.push_back(metric_by_name(spec.name));
   for (std::size_t v = 0; v < V; ++v) {
@@ -70,7 +95,7 @@ RerunReport rerun(const fs::path& results, const RerunOptions& o) {
       report.mismatches.push_back(name + " status: stored " + std::to_string(stored.status[row]) +
                                   ", rerun " + std::to_string(run.status));
     for (std::size_t m = 0; m < idx.size(); ++m)
-      if (!same_bits(run.metrics[m], stored.metrics[m][row]))
+      if (!same(stored.metrics[m][row], run.metrics[m]))
         report.mismatches.push_back(name + " " + stored.metric_specs[m].name + ": stored " +
                                     exact(stored.metrics[m][row]) + ", rerun " +
                                     exact(run.metrics[m]));
@@ -78,13 +103,15 @@ RerunReport rerun(const fs::path& results, const RerunOptions& o) {
 
   // The output is a results file holding this sample's rows and full trajectories.
   io::Results out = stored;
+  out.format_version = io::kFormatVersion;
+  out.numerics_version = kNumericsVersion;  // flown now, by this engine
   out.shard = "rerun of sample " + std::to_string(k);
   out.created_utc.clear();
   out.trajectory_samples = {k};
   io::allocate_rows(out);
   const fs::path partial(o.output.string() + ".partial");
-  fs::remove(partial);
-  fs::remove_all(io::PartialFile::side_dir(partial));
+  io::durable_remove(partial);
+  io::durable_remove(io::PartialFile::side_dir(partial));
   {
     auto f = io::PartialFile::create(partial, out);
     const io::SampleRows batch[] = {*rows};

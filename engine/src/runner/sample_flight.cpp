@@ -1,5 +1,6 @@
 #include "quadmc/runner/sample_flight.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -143,9 +144,7 @@ std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sa
     if (options.keep_trajectories) observers.push_back(&trajectory);
 
     const auto start = std::chrono::steady_clock::now();
-    StopContext stop{start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                 std::chrono::duration<double>(options.run_time_limit_s)),
-                     options.interrupt};
+    StopContext stop{wall_deadline(start, options.run_time_limit_s), options.interrupt};
     flight::Limits limits;
     limits.should_stop = &should_stop;
     limits.stop_ctx = &stop;
@@ -177,6 +176,17 @@ std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sa
       rows.trajectories.push_back(trajectory.take(s.variants[v].name, factors));
   }
   return rows;
+}
+
+std::chrono::steady_clock::time_point wall_deadline(std::chrono::steady_clock::time_point start,
+                                                    double limit_s) {
+  using clock = std::chrono::steady_clock;
+  // Compared in seconds (doubles) first: a limit past what the clock's integer ticks can hold
+  // (about 292 years of nanoseconds) would overflow the cast; it is "no limit".
+  const double room = std::chrono::duration<double>(clock::time_point::max() - start).count() * 0.5;
+  if (!(limit_s < room)) return clock::time_point::max();
+  return start + std::chrono::duration_cast<clock::duration>(
+                     std::chrono::duration<double>(std::max(0.0, limit_s)));
 }
 
 }  // namespace quadmc::runner

@@ -2,10 +2,15 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 #include <stdexcept>
 
 #include "quadmc/flight/flight.hpp"
+#include "quadmc/io/durable.hpp"
 #include "quadmc/io/sha256.hpp"
 #include "quadmc/runner/batch.hpp"
 #include "quadmc/runner/sample_flight.hpp"
@@ -13,6 +18,14 @@
 
 namespace quadmc::runner {
 namespace fs = std::filesystem;
+namespace {
+
+// A failure of the results file (not of a flight) while the batch runs.
+struct WriteFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace
 
 fs::path partial_path(const fs::path& output) {
   return fs::path(output.string() + ".partial");
@@ -34,6 +47,7 @@ io::Results make_skeleton(const study::Study& s, const Shard& shard) {
   r.study_name = s.name;
   r.study_json = s.canonical.dump();
   r.study_sha256 = io::sha256_hex(r.study_json);
+  r.numerics_version = kNumericsVersion;
   r.seed = s.seed;
   r.shard = shard.str();
   r.sample_count = s.sample_count();
@@ -54,13 +68,46 @@ io::Results make_skeleton(const study::Study& s, const Shard& shard) {
   return r;
 }
 
+// Refuses an output path that cannot work before anything flies: empty, a directory, a name
+// ending in '/', a missing or unwritable directory.
+void check_output_path(const fs::path& out) {
+  if (out.empty())
+    throw std::runtime_error("-o is empty: give the results file to write (NAME.h5)");
+  if (!out.has_filename() || out.filename() == "." || out.filename() == "..")
+    throw std::runtime_error("-o " + out.string() + " names a directory, not a file (NAME.h5)");
+  std::error_code ec;
+  if (fs::is_directory(out, ec))
+    throw std::runtime_error("-o " + out.string() + " is a directory: give a file name (NAME.h5)");
+  const fs::path dir = out.parent_path().empty() ? fs::path(".") : out.parent_path();
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error("-o " + out.string() + ": directory " + dir.string() +
+                             " does not exist: create it first");
+  if (access(dir.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error("-o " + out.string() + ": cannot write in " + dir.string() + " (" +
+                             std::strerror(errno) + ")");
+}
+
 RunReport run_study(const study::Study& s, const RunOptions& o) {
   std::ostream& log = o.log ? *o.log : std::cerr;
+  check_output_path(o.output);
   const fs::path partial = partial_path(o.output);
   RunReport report;
+  // Held until this returns: no other run writes NAME.h5 or its partial meanwhile.
+  const io::OutputLock lock(o.output);
+  const io::Results skeleton = make_skeleton(s, o.shard);
 
   if (fs::exists(o.output) && !o.force) {
     if (o.resume && !fs::exists(partial)) {
+      io::probe_results(o.output);
+      const auto done = io::read_results(o.output);
+      if (done.study_sha256 != skeleton.study_sha256)
+        throw std::runtime_error(o.output.string() +
+                                 " is the complete result of another study (study_sha256 " +
+                                 done.study_sha256 + ", this study " + skeleton.study_sha256 +
+                                 "): choose another -o, or --force to replace it");
+      if (done.shard != skeleton.shard)
+        throw std::runtime_error(o.output.string() + " is shard " + done.shard + ", not " +
+                                 skeleton.shard + ": choose another -o");
       log << o.output.string() << " is already complete: nothing to resume\n";
       return report;
     }
@@ -68,34 +115,53 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
       throw std::runtime_error(o.output.string() +
                                " exists: use --force to replace it, or choose another -o");
   }
-  const io::Results skeleton = make_skeleton(s, o.shard);
   std::optional<io::PartialFile> file;
   if (fs::exists(partial)) {
     if (o.resume) {
-      file.emplace(io::PartialFile::open(partial));
-      const auto& c = file->contents();
-      if (c.study_sha256 != skeleton.study_sha256)
+      io::probe_results(partial);
+      file.emplace(io::PartialFile::open(partial, &skeleton));
+      const auto disk = io::read_results(partial);
+      if (disk.study_sha256 != skeleton.study_sha256 && disk.study_json != skeleton.study_json)
         throw std::runtime_error(partial.string() + " belongs to another study (study_sha256 " +
-                                 c.study_sha256 + ", this study " + skeleton.study_sha256 +
+                                 disk.study_sha256 + ", this study " + skeleton.study_sha256 +
                                  "): use --force to start over");
-      if (c.shard != skeleton.shard)
-        throw std::runtime_error(partial.string() + " was started as shard " + c.shard + ", not " +
-                                 skeleton.shard);
-      if (c.git_commit != skeleton.git_commit || c.engine_version != skeleton.engine_version)
-        throw std::runtime_error(partial.string() + " was started by engine " + c.engine_version +
-                                 " (" + c.git_commit +
-                                 "); resuming with another build would "
-                                 "mix results: use --force to start over");
+      if (disk.shard != skeleton.shard)
+        throw std::runtime_error(partial.string() + " was started as shard " + disk.shard +
+                                 ", not " + skeleton.shard);
+      if (disk.git_commit != skeleton.git_commit ||
+          disk.engine_version != skeleton.engine_version ||
+          disk.numerics_version != skeleton.numerics_version)
+        throw std::runtime_error(partial.string() + " was started by engine " +
+                                 disk.engine_version + " (" + disk.git_commit + ", numerics " +
+                                 std::to_string(disk.numerics_version) +
+                                 "); resuming with another build would mix results: use --force "
+                                 "to start over");
+      for (const auto& what : file->repaired())
+        log << partial.string() << ": " << what << " was damaged; taken from the study instead\n";
+      if (!file->refly().empty()) {
+        log << partial.string() << ": " << file->refly().size()
+            << " finished samples are damaged (checksum or side file) and fly again:";
+        for (std::size_t i = 0; i < file->refly().size() && i < 20; ++i)
+          log << " " << file->refly()[i];
+        log << (file->refly().size() > 20 ? " ...\n" : "\n");
+      }
     } else if (o.force) {
-      fs::remove(partial);
-      fs::remove_all(io::PartialFile::side_dir(partial));
+      io::durable_remove(partial);
+      io::durable_remove(io::PartialFile::side_dir(partial));
     } else {
       throw std::runtime_error(partial.string() +
                                " exists (an interrupted run): use --resume to continue it or "
                                "--force to start over");
     }
   }
-  if (!file) file.emplace(io::PartialFile::create(partial, skeleton));
+  if (!file) {
+    try {
+      file.emplace(io::PartialFile::create(partial, skeleton));
+    } catch (const std::exception& e) {
+      throw std::runtime_error("cannot create " + partial.string() + ": " + e.what() +
+                               "\nnothing was flown: free space (or fix the cause) and run again");
+    }
+  }
 
   std::vector<std::uint64_t> todo;
   for (const auto k : shard_samples(o.shard, s.sample_count())) {
@@ -129,14 +195,31 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
       }
     return rows;
   };
-  Sink sink = [&](std::span<const io::SampleRows> batch) { file->write(batch); };
+  Sink sink = [&](std::span<const io::SampleRows> batch) {
+    try {
+      file->write(batch);
+    } catch (const std::exception& e) {
+      throw WriteFailure(e.what());
+    }
+  };
   BatchOptions bo;
   bo.threads = o.threads;
   bo.flush_samples = o.flush_samples;
   bo.flush_seconds = o.flush_seconds;
   bo.interrupt = o.interrupt;
   Progress progress(o.progress, todo.size() * s.variants.size(), log);
-  const BatchSummary b = run_batch(todo, fly, sink, bo, &progress);
+  const auto write_failed = [&](const std::exception& e) {
+    return std::runtime_error("cannot write results: " + std::string(e.what()) +
+                              "\nthe samples finished before this are kept in " + partial.string() +
+                              ": free space (or fix the cause) and run again with --resume");
+  };
+  BatchSummary b;
+  try {
+    b = run_batch(todo, fly, sink, bo, &progress);
+  } catch (const WriteFailure& e) {
+    file.reset();  // closes what can be closed; the partial stays as its last flush left it
+    throw write_failed(e);
+  }
   report.runs_done = b.runs_done;
   for (const auto k : shard_samples(o.shard, s.sample_count()))
     for (std::size_t v = 0; v < s.variants.size(); ++v) {
@@ -149,7 +232,11 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
     report.partial = partial;
     return report;
   }
-  file->finalize(o.output);
+  try {
+    file->finalize(o.output);
+  } catch (const std::exception& e) {
+    throw write_failed(e);
+  }
   return report;
 }
 

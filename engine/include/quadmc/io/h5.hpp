@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -33,19 +34,30 @@ class Handle {
   hid_t get() const { return id_; }
   operator hid_t() const { return id_; }
   bool valid() const { return id_ >= 0; }
-  void reset();
+  void reset();  // closes, ignoring failure (destructors, error paths)
+  // Closes and throws Error(what) if the close failed: for files, whose close writes the
+  // metadata cache -- a full disk shows there.
+  void close(const std::string& what);
 
  private:
   hid_t id_ = -1;
   Closer close_ = nullptr;
 };
 
-// Throws Error(what) when status < 0.
+// Throws Error(what + the innermost HDF5 error, e.g. the errno of a failed write) when status < 0.
 void check(herr_t status, const std::string& what);
+// The innermost message of HDF5's current error stack ("" when empty): where an operating
+// system error (ENOSPC, EAGAIN of a lock, EACCES) is named.
+std::string error_detail();
 
-// Files. `create` truncates. Silences HDF5's own error printing (we throw instead).
+// Files. `create_file`: exclusive (fails if `p` exists), built in memory and written whole on
+// close (the close's result must be checked: Handle::close). HDF5 1.8 object format: every metadata
+// block carries a checksum, so a damaged header is an error, not a crash. Closing semantics "semi":
+// closing a file with objects still open fails instead of silently keeping it open. Silences
+// HDF5's own error printing (we throw instead).
 Handle create_file(const std::filesystem::path& p);
 Handle open_file(const std::filesystem::path& p, bool writable);
+// H5Fflush, then fsync of the file's descriptor: on disk, not just in the page cache.
 void flush(hid_t file);
 
 Handle create_group(hid_t parent, const std::string& name);
@@ -74,7 +86,8 @@ hid_t native_type() {
 
 // How a dataset is stored. `crash_safe`: contiguous and allocated (and filled) at creation, so
 // later writes change raw data only, never HDF5 metadata -- a process killed mid-write leaves a
-// readable file. Otherwise chunked, shuffled and deflated (the final, compact file).
+// readable file. Otherwise chunked, shuffled, deflated and Fletcher32-checksummed (the final,
+// compact file: a damaged chunk is a read error, never a wrong value).
 struct Storage {
   bool crash_safe = false;
   int deflate_level = 4;
@@ -93,6 +106,8 @@ void write_rows(hid_t dset, hid_t mem_type, std::uint64_t first, std::uint64_t r
 void read_rows(hid_t dset, hid_t mem_type, std::uint64_t first, std::uint64_t rows,
                std::uint64_t width, void* data);
 std::vector<std::uint64_t> shape(hid_t dset);
+// Throws Error naming `name` unless the dataset has exactly this shape.
+void expect_shape(hid_t dset, const std::string& name, const std::vector<std::uint64_t>& want);
 
 template <class T>
 void write_vector(hid_t parent, const std::string& name, std::span<const T> v,
@@ -100,11 +115,17 @@ void write_vector(hid_t parent, const std::string& name, std::span<const T> v,
   Handle d = create_dataset(parent, name, native_type<T>(), v.size() / width, width, storage, fill);
   if (!v.empty()) write_rows(d, native_type<T>(), 0, v.size() / width, width, v.data());
 }
+// Reads a whole dataset; `rows` (when given) is the number of rows it must have.
 template <class T>
-std::vector<T> read_vector(hid_t parent, const std::string& name) {
+std::vector<T> read_vector(hid_t parent, const std::string& name,
+                           std::optional<std::uint64_t> rows = std::nullopt) {
   Handle d = open_dataset(parent, name);
+  const auto sh = shape(d);
+  if (rows && (sh.empty() || sh[0] != *rows || sh.size() > 2))
+    throw Error("dataset " + name + " has " + (sh.empty() ? "no" : std::to_string(sh[0])) +
+                " rows, expected " + std::to_string(*rows) + " (damaged or inconsistent file)");
   std::uint64_t n = 1;
-  for (auto s : shape(d)) n *= s;
+  for (auto s : sh) n *= s;
   std::vector<T> v(n);
   if (n) check(H5Dread(d, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), name);
   return v;
@@ -113,7 +134,8 @@ std::vector<T> read_vector(hid_t parent, const std::string& name) {
 // Fixed-length string column.
 void write_strings(hid_t parent, const std::string& name, const std::vector<std::string>& v,
                    std::size_t length, const Storage& storage);
-std::vector<std::string> read_strings(hid_t parent, const std::string& name);
+std::vector<std::string> read_strings(hid_t parent, const std::string& name,
+                                      std::optional<std::uint64_t> rows = std::nullopt);
 
 // Attributes on any object. Strings are variable-length UTF-8 (h5py reads them as str).
 void set_attr(hid_t obj, const std::string& name, const std::string& value);

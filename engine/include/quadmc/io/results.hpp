@@ -12,13 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "quadmc/config/numerics.hpp"
 #include "quadmc/config/params.hpp"
 #include "quadmc/io/trajectory.hpp"
 
 namespace quadmc::io {
 
 inline constexpr const char* kFormatName = "quadmc-results";
-inline constexpr std::int64_t kFormatVersion = 1;
+// 2: numerics_version, /runs/checksum, variant names stored whole, Fletcher32 on final files,
+// HDF5 1.8 object format (checksummed metadata). Version 1 files are still read.
+inline constexpr std::int64_t kFormatVersion = 2;
 inline constexpr std::int32_t kStatusNotRun = -1;   // row not (yet) flown: shard or partial files
 inline constexpr std::size_t kMessageLength = 256;  // bytes per /runs/message entry
 
@@ -43,6 +46,7 @@ struct ParamColumn {
 struct Results {
   // Root attributes.
   std::int64_t format_version = kFormatVersion;
+  std::int64_t numerics_version = kNumericsVersion;  // the arithmetic that produced the numbers
   std::string engine_version, git_commit, created_utc;
   std::string study_name, study_json, study_sha256;
   std::uint64_t seed = 0;
@@ -61,6 +65,7 @@ struct Results {
   std::vector<double> wall_time_s;
   std::vector<std::string> message;
   std::vector<std::uint8_t> done;
+  std::vector<std::uint64_t> checksum;  // per sample: sample_checksum() once done, else 0
   std::vector<ParamColumn> params;
   std::vector<MetricSpec> metric_specs;
   std::vector<std::vector<double>> metrics;  // [metric][run]
@@ -73,6 +78,13 @@ struct Results {
 // Allocates every per-run column for sample_count * variants rows, filled as "not run"
 // (status -1, metrics NaN, done 0); run_id, sample_id, variant_id, factors filled.
 void allocate_rows(Results& r);
+
+// The checksum of one sample's rows (status, wall time, message, metrics) as stored in
+// /runs/checksum: the first 8 bytes of a SHA-256, never 0 (0 marks "not written").
+std::uint64_t sample_checksum(const Results& r, std::uint64_t sample);
+// Done samples whose rows do not match their checksum, or whose done flags are neither all 0
+// nor all 1 (empty for a version 1 file, which has no checksums).
+std::vector<std::uint64_t> damaged_samples(const Results& r);
 
 // One finished run, as the runner produces it.
 struct RunRow {
@@ -95,36 +107,57 @@ struct TrajectorySource {
   std::string only;  // copy just this sample_<K> group (empty: every one)
 };
 
-// Writes a complete (compressed, chunked) file, copying every sample_<K> group of `sources`
-// under /trajectories.
+// Writes a complete (compressed, chunked, checksummed) file, copying every sample_<K> group of
+// `sources` under /trajectories. `p` must not exist. Every HDF5 failure, including the close,
+// throws.
 void write_results(const std::filesystem::path& p, const Results& r,
                    std::span<const TrajectorySource> sources = {});
-// Reads every dataset and attribute. Refuses other formats and unknown format versions.
+// write_results to `out`.tmp, read it back and compare with `r`, fsync, rename to `out`, fsync
+// the directory: `out` is either absent, its old self, or complete and verified.
+void write_results_durably(const std::filesystem::path& out, const Results& r,
+                           std::span<const TrajectorySource> sources = {});
+// Reads every dataset and attribute, checking every dataset's shape against the file's
+// sample_count and variant_count. Refuses other formats and unknown format versions.
 Results read_results(const std::filesystem::path& p);
+// Reads `p` (and its kept trajectories, and a partial's side files) in a child process first:
+// throws if that crashes (damaged HDF5 metadata or heap the library does not check), so that no
+// input file crashes a command. Call it on files given by the user, before threads start.
+void probe_results(const std::filesystem::path& p);
 // Reads one kept sample's trajectories from a results file.
 std::vector<Trajectory> read_trajectories(const std::filesystem::path& p, std::uint64_t sample);
 
 // The names of the datasets (and deterministic attributes) that differ, bit for bit, between
-// two results. Excludes what is non-deterministic by nature: wall_time_s, created_utc, and the
-// file's shard/complete labels (schemas/results.md).
+// two results. Excludes what is non-deterministic by nature: wall_time_s (and the checksums that
+// cover it), created_utc, and the file's shard/complete labels (schemas/results.md).
 std::vector<std::string> differences(const Results& a, const Results& b);
+// What a stored file says that the study itself determines (study text and fingerprint, seed,
+// shape, variants, ids, parameter values, metric and status names), compared with `expected`
+// built from the study: the names of what differs.
+std::vector<std::string> recomputable_differences(const Results& stored, const Results& expected);
 
 // NAME.h5.partial while a study runs: the final layout but contiguous, allocated and filled at
 // creation (crash-safe: later writes touch raw data only), with kept trajectories in a side
 // directory NAME.h5.partial.d/ of whole files renamed into place. A batch is written data first,
-// flushed, then its /runs/done flags, flushed: a done flag is never set before its rows.
+// flushed and fsynced, then its /runs/done flags, flushed and fsynced: a done flag is never set
+// before its rows and their checksum.
 class PartialFile {
  public:
   // Creates `partial` (via a temporary file renamed into place) from a skeleton with rows
   // allocated.
   static PartialFile create(const std::filesystem::path& partial, const Results& skeleton);
-  // Reopens an existing partial file for resuming.
-  static PartialFile open(const std::filesystem::path& partial);
+  // Reopens an existing partial file for resuming. With `expected` (the skeleton built from the
+  // study), what the study determines is checked against it and taken from it (damage is
+  // listed in repaired()), and done samples whose rows fail their checksum are marked not done
+  // (listed in refly()), so resuming flies them again.
+  static PartialFile open(const std::filesystem::path& partial, const Results* expected = nullptr);
 
   const Results& contents() const { return r_; }
+  const std::vector<std::string>& repaired() const { return repaired_; }
+  const std::vector<std::uint64_t>& refly() const { return refly_; }
   void write(std::span<const SampleRows> batch);
-  // Writes the final file `out` (temporary + rename), then removes the partial file and its
-  // side directory. The partial must be closed by this; the object is unusable afterwards.
+  // Writes the final file `out` (write_results_durably) from what is on disk (its checksums
+  // verified) and, for what the study determines, from the skeleton; then removes the partial
+  // file and its side directory. The object is unusable afterwards.
   void finalize(const std::filesystem::path& out);
   void close();
 
@@ -136,10 +169,13 @@ class PartialFile {
   std::filesystem::path path_;
   Results r_;
   h5::Handle file_;
+  std::vector<std::string> repaired_;
+  std::vector<std::uint64_t> refly_;
 };
 
 // Several shard files of one study -> one file equal to the single-machine file. Throws unless
-// they share the study (sha256), their done runs do not overlap, and together cover every run.
+// every input is complete (not a .partial) and undamaged, they share the study (sha256) and the
+// engine build, their done runs do not overlap, and together cover every run.
 void merge_results(std::span<const std::filesystem::path> inputs, const std::filesystem::path& out);
 
 }  // namespace quadmc::io

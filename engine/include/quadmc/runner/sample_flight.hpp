@@ -4,6 +4,7 @@
 // reference first so the others' difference metrics accumulate on the fly against its track.
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -48,6 +49,11 @@ struct SampleOptions {
 struct SampleScratch {
   ReferenceTrack reference;
 };
+
+// When a flight started at `start` with a wall-time limit of `limit_s` seconds must stop: the
+// clock's maximum (no limit) when the limit does not fit in the clock's range.
+std::chrono::steady_clock::time_point wall_deadline(std::chrono::steady_clock::time_point start,
+                                                    double limit_s);
 
 // Rows of one sample: a run not selected by `options.variants` keeps status kStatusNotRun.
 std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sample,
