@@ -222,10 +222,12 @@ TEST(Merge, RefusesAnotherStudy) {
   Results ra = skeleton();
   ra.done.assign(ra.run_count(), 0);
   for (int k = 0; k < 6; ++k) ra.done[k] = 1;
+  ra.complete = true;  // complete shard files: refused for the study, not for being partial
   write_results(a, ra);
   Results rb = skeleton();
   rb.study_sha256 = "9999";
   for (std::size_t k = 6; k < rb.run_count(); ++k) rb.done[k] = 1;
+  rb.complete = true;
   write_results(b, rb);
   const fs::path in[] = {a, b};
   EXPECT_THROW(merge_results(in, scratch("bad3.h5")), std::runtime_error);

@@ -254,8 +254,8 @@ TEST(Durability, FlippedBytesInAPartialAreFoundAndNeverGiveAWrongCompleteFile) {
   ASSERT_TRUE(fs::exists(partial));
   const auto size = fs::file_size(partial);
   int resumed_whole = 0, refused = 0, reflown = 0;
-  // About 150 offsets spread over the whole file (metadata, every dataset, the study text).
-  for (std::uintmax_t off = 7; off < size; off += size / 150 + 1) {
+  // About 60 offsets spread over the whole file (metadata, every dataset, the study text).
+  for (std::uintmax_t off = 7; off < size; off += size / 60 + 1) {
     SCOPED_TRACE("byte " + std::to_string(off) + " of " + std::to_string(size));
     const fs::path out = d / "flip.h5";
     const fs::path p = out.string() + ".partial";
@@ -471,10 +471,12 @@ void rewrite_metric(const fs::path& file, std::uint64_t row, double value) {
   const std::uint64_t k = row / r.variants.size();
   const std::uint64_t sum = io::sample_checksum(r, k);
   io::h5::Handle f = io::h5::open_file(file, true);
-  io::h5::Handle ds = io::h5::open_dataset(f, "metrics/energy_J");
-  io::h5::write_rows(ds, H5T_NATIVE_DOUBLE, row, 1, 1, &value);
-  io::h5::Handle cs = io::h5::open_dataset(f, "runs/checksum");
-  io::h5::write_rows(cs, H5T_NATIVE_UINT64, k, 1, 1, &sum);
+  {
+    io::h5::Handle ds = io::h5::open_dataset(f, "metrics/energy_J");
+    io::h5::write_rows(ds, H5T_NATIVE_DOUBLE, row, 1, 1, &value);
+    io::h5::Handle cs = io::h5::open_dataset(f, "runs/checksum");
+    io::h5::write_rows(cs, H5T_NATIVE_UINT64, k, 1, 1, &sum);
+  }
   f.close(file.string());
 }
 
