@@ -14,7 +14,7 @@ import h5py
 import numpy as np
 
 FORMAT_NAME = "quadmc-results"
-SUPPORTED_VERSIONS = (1,)
+SUPPORTED_VERSIONS = (1, 2)  # 2: numerics_version, /runs/checksum (schemas/results.md)
 TOGGLES = ("gyro", "centripetal", "drag", "wind", "rotor_inertia")
 STATUS_OK = 0
 STATUS_NOT_RUN = -1  # a row allocated but not (yet) flown: shard or interrupted files

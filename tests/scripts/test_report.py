@@ -122,9 +122,9 @@ def run_cli(*args, env=None):
 
 
 def test_cli_refuses_unknown_format_version(tmp_path):
-    path = synthetic.write(tmp_path / "v2.h5", n_samples=1, format_version=2)
+    path = synthetic.write(tmp_path / "v99.h5", n_samples=1, format_version=99)
     r = run_cli(path, "-o", tmp_path / "out")
-    assert r.returncode == 2 and "unsupported results format_version 2" in r.stderr
+    assert r.returncode == 2 and "unsupported results format_version 99" in r.stderr
     assert not (tmp_path / "out" / "report.html").exists()
 
 
