@@ -63,8 +63,14 @@ void print_info(const io::Results& r, std::ostream& os) {
     os << "failed runs  " << failed << "\n";
     std::snprintf(buf, sizeof buf, "  %8s  %-16s %-14s ", "sample", "variant", "status");
     os << buf << "message\n";
+    constexpr std::uint64_t kListed = 100;  // a terminal's worth; the report lists every one
+    std::uint64_t listed = 0;
     for (std::uint64_t k = 0; k < r.run_count(); ++k) {
       if (!r.done[k] || r.status[k] == 0) continue;
+      if (listed++ == kListed) {
+        os << "  ... and " << failed - kListed << " more (scripts/report lists every one)\n";
+        break;
+      }
       std::snprintf(buf, sizeof buf, "  %8llu  %-16s %-14s ",
                     static_cast<unsigned long long>(r.sample_id[k]),
                     r.variants.at(r.variant_id[k]).name.c_str(), status_name(r.status[k]).c_str());
