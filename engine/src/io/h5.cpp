@@ -135,7 +135,7 @@ Handle open_file(const std::filesystem::path& p, bool writable) {
   if (std::filesystem::is_directory(p, ec)) throw Error(p.string() + " is a directory, not a file");
   if (access(p.c_str(), writable ? R_OK | W_OK : R_OK) != 0)
     throw Error("cannot " + std::string(writable ? "write " : "read ") + p.string() + ": " +
-                std::strerror(errno));
+                std::strerror(errno) + " (check its permissions and attributes: ls -l, lsattr)");
   Handle fapl = file_access();
   const hid_t id = H5Fopen(p.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl);
   if (id < 0) {
