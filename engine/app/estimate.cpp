@@ -167,10 +167,12 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
                       : (probe.scenario.duration / dt > 0
                              ? (study::config_for_sample(s, 0).scenario.duration / dt) / rate
                              : 0.0);
-  // Runs are spread over the threads; fewer runs than threads leave threads idle.
-  const double runs = static_cast<double>(s.run_count());
-  const double busy = std::min<double>(e.threads, runs);
-  e.total_s = e.per_run_s * runs / (busy * (busy > 1 ? kThreadEfficiency : 1.0));
+  // A thread flies all variants of a sample, so samples are spread over the threads: fewer
+  // samples than threads leave threads idle.
+  const double samples = static_cast<double>(s.sample_count());
+  const double busy = std::min<double>(e.threads, samples);
+  e.total_s = e.per_run_s * static_cast<double>(s.variants.size()) * samples /
+              (busy * (busy > 1 ? kThreadEfficiency : 1.0));
   return e;
 }
 

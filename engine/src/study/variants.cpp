@@ -74,8 +74,30 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
     set.variants.push_back({"simplified", {}});
     return set;
   }
-  const std::vector<std::string> keys{"full_factorial", "one_at_a_time", "variants", "reference"};
+  const std::vector<std::string> keys{"full_factorial", "one_at_a_time", "variants", "reference",
+                                      "baseline"};
   int forms = 0;
+  // Toggles kept on in every generated variant (one_at_a_time and full_factorial only).
+  Factors base;
+  const auto bit = j.find("baseline");
+  if (bit != j.end()) {
+    base = config::read_factors(*bit, issues, prefix + "/baseline");
+    if (j.contains("variants"))
+      issues.push_back({prefix + "/baseline",
+                        "found a baseline with explicit variants, expected it only with "
+                        "one_at_a_time or full_factorial (explicit variants list every toggle)"});
+  }
+  // A listed toggle must not already be on in the baseline: toggling it would change nothing.
+  auto against_baseline = [&](const std::vector<std::string>& t, const std::string& ptr) {
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      Factors probe = base;
+      if (*toggle(probe, t[i]))
+        issues.push_back(
+            {ptr + "/" + std::to_string(i), "found \"" + t[i] +
+                                                "\", which the baseline already turns on; expected "
+                                                "toggles that are off in /factors/baseline"});
+    }
+  };
   for (const auto& [key, value] : j.items()) {
     if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
       issues.push_back({prefix + "/" + config::escape_pointer_token(key),
@@ -83,7 +105,7 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
                             config::closest_key(key, keys) + "\"?)"});
       continue;
     }
-    if (key == "reference") continue;
+    if (key == "reference" || key == "baseline") continue;
     ++forms;
     if (key == "full_factorial") {
       const auto t = read_toggles(value, issues, prefix + "/full_factorial");
@@ -92,17 +114,19 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
                           "found " + std::to_string(t.size()) + " factors, expected at most 10"});
         continue;
       }
+      against_baseline(t, prefix + "/full_factorial");
       for (std::uint32_t v = 0; v < (1u << t.size()); ++v) {
-        Factors f;
+        Factors f = base;
         for (std::size_t i = 0; i < t.size(); ++i)
           if (v & (1u << i)) *toggle(f, t[i]) = true;
         set.variants.push_back({variant_name(f), f});
       }
     } else if (key == "one_at_a_time") {
       const auto t = read_toggles(value, issues, prefix + "/one_at_a_time");
-      set.variants.push_back({"simplified", {}});
+      against_baseline(t, prefix + "/one_at_a_time");
+      set.variants.push_back({variant_name(base), base});
       for (const auto& name : t) {
-        Factors f;
+        Factors f = base;
         *toggle(f, name) = true;
         set.variants.push_back({variant_name(f), f});
       }
@@ -156,11 +180,11 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
     }
   } else {
     auto pos = std::find_if(set.variants.begin(), set.variants.end(),
-                            [](const Variant& v) { return v.factors == Factors{}; });
+                            [&](const Variant& v) { return v.factors == base; });
     if (pos == set.variants.end())
       issues.push_back({prefix + "/reference",
                         "missing, expected the name of the reference variant (no variant has every "
-                        "factor off)"});
+                        "factor off, or exactly the baseline's)"});
     else
       set.reference = static_cast<std::size_t>(pos - set.variants.begin());
   }

@@ -85,3 +85,54 @@ TEST(Variants, ErrorsNameThePointer) {
 
 }  // namespace
 }  // namespace quadmc::study
+
+namespace quadmc::study {
+namespace {
+
+std::vector<config::Issue> variant_issues(const nlohmann::json& j) {
+  std::vector<config::Issue> issues;
+  (void)read_variants(j, issues, "/factors");
+  return issues;
+}
+
+// One at a time around a baseline: wind stays on while gyro and drag are toggled alone; the
+// baseline is the default reference (issue 13 item 5).
+TEST(Variants, OneAtATimeAroundABaselineKeepsTheBaselineOn) {
+  std::vector<config::Issue> issues;
+  const auto set = read_variants(
+      nlohmann::json{{"one_at_a_time", {"gyro", "drag"}}, {"baseline", {{"wind", true}}}}, issues,
+      "/factors");
+  ASSERT_TRUE(issues.empty()) << config::format_issues(issues);
+  ASSERT_EQ(set.variants.size(), 3u);
+  EXPECT_EQ(set.variants[0].name, "wind");
+  EXPECT_EQ(set.variants[1].name, "gyro+wind");
+  EXPECT_EQ(set.variants[2].name, "drag+wind");
+  for (const auto& v : set.variants) EXPECT_TRUE(v.factors.wind) << v.name;
+  EXPECT_TRUE(set.variants[1].factors.gyro && !set.variants[1].factors.drag);
+  EXPECT_EQ(set.reference, 0u);
+  // Full factorial around the same baseline: 4 variants, all with wind.
+  const auto ff = read_variants(
+      nlohmann::json{{"full_factorial", {"gyro", "drag"}}, {"baseline", {{"wind", true}}}}, issues,
+      "/factors");
+  ASSERT_EQ(ff.variants.size(), 4u);
+  EXPECT_EQ(ff.variants[3].name, "gyro+drag+wind");
+  EXPECT_EQ(ff.reference, 0u);
+}
+
+TEST(Variants, ABaselineIsCheckedAgainstTheToggles) {
+  const auto a =
+      variant_issues({{"one_at_a_time", {"gyro", "wind"}}, {"baseline", {{"wind", true}}}});
+  ASSERT_EQ(a.size(), 1u) << config::format_issues(a);
+  EXPECT_EQ(a[0].pointer, "/factors/one_at_a_time/1");
+  const auto b = variant_issues({{"variants", {{"x", {{"gyro", true}}}}},
+                                 {"baseline", {{"wind", true}}},
+                                 {"reference", "x"}});
+  ASSERT_EQ(b.size(), 1u) << config::format_issues(b);
+  EXPECT_EQ(b[0].pointer, "/factors/baseline");
+  const auto c = variant_issues({{"one_at_a_time", {"gyro"}}, {"baseline", {{"wnd", true}}}});
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c[0].pointer, "/factors/baseline/wnd");
+}
+
+}  // namespace
+}  // namespace quadmc::study

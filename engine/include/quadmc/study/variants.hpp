@@ -24,7 +24,11 @@ std::string variant_name(const Factors& f);
 //   {"one_at_a_time": [t...]}   all off, then each toggle alone, in the listed order;
 //   {"variants": {name: {toggle: bool, ...}, ...}}  explicit, ordered by name (JSON objects are
 //                              unordered); unlisted toggles are off.
-// "reference" names the reference variant; default: the variant with every factor off.
+//   "baseline": {toggle: bool, ...}  with full_factorial or one_at_a_time: toggles kept on in
+//                              every variant (e.g. wind on while gyro and drag are toggled one at a
+//                              time); the listed toggles must be off in it.
+// "reference" names the reference variant; default: the variant with every factor off (with a
+// baseline: the baseline itself).
 // Issues are appended with pointers under `prefix` (e.g. "/factors").
 struct VariantSet {
   std::vector<Variant> variants;
