@@ -21,7 +21,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kThreadEfficiency = 0.98;  // docs/performance.md, 2 threads
-constexpr double kSignalsPerStep = 39;      // TrajectoryRecorder: t + 38 signal components
+// Start-up, results file creation, flushes and fsyncs of `quadmc run`: smoke.json (8 runs of
+// 13 ms) took 0.37 s in all here (docs/studies.md, "The estimate").
+constexpr double kFixedOverhead_s = 0.3;
+constexpr double kSignalsPerStep = 39;  // TrajectoryRecorder: t + 38 signal components
 constexpr double kReferenceStride = runner::ReferenceTrack::kStride;
 
 struct StopAt {
@@ -172,7 +175,8 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
   const double samples = static_cast<double>(s.sample_count());
   const double busy = std::min<double>(e.threads, samples);
   e.total_s = e.per_run_s * static_cast<double>(s.variants.size()) * samples /
-              (busy * (busy > 1 ? kThreadEfficiency : 1.0));
+                  (busy * (busy > 1 ? kThreadEfficiency : 1.0)) +
+              kFixedOverhead_s;
   return e;
 }
 
