@@ -38,7 +38,10 @@ std::uint64_t Study::design_rows() const {
 std::size_t Study::variant_index(const std::string& n) const {
   for (std::size_t i = 0; i < variants.size(); ++i)
     if (variants[i].name == n) return i;
-  throw std::out_of_range("no variant named \"" + n + "\" in study " + name);
+  std::string names;
+  for (const auto& v : variants) names += (names.empty() ? "\"" : ", \"") + v.name + "\"";
+  throw std::out_of_range("no variant named \"" + n + "\" in study " + name +
+                          "; its variants are " + names);
 }
 
 namespace {

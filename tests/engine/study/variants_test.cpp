@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <set>
+#include <stdexcept>
+
+#include "quadmc/study/study.hpp"
 
 namespace quadmc::study {
 namespace {
@@ -132,6 +135,20 @@ TEST(Variants, ABaselineIsCheckedAgainstTheToggles) {
   const auto c = variant_issues({{"one_at_a_time", {"gyro"}}, {"baseline", {{"wnd", true}}}});
   ASSERT_FALSE(c.empty());
   EXPECT_EQ(c[0].pointer, "/factors/baseline/wnd");
+}
+
+// `rerun --variant X` with a wrong X: the message lists the valid names.
+TEST(Variants, AnUnknownVariantNameListsTheValidOnes) {
+  const Study s = parse_study({{"name", "v"}, {"factors", {{"one_at_a_time", {"gyro"}}}}});
+  EXPECT_EQ(s.variant_index("gyro"), 1u);
+  try {
+    (void)s.variant_index("gyr");
+    FAIL();
+  } catch (const std::out_of_range& e) {
+    EXPECT_NE(std::string(e.what()).find("its variants are \"simplified\", \"gyro\""),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

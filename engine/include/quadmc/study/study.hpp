@@ -59,7 +59,8 @@ struct Study {
   // parse_study guarantees these fit in 64 bits (checked arithmetic, an error otherwise).
   std::uint64_t sample_count() const { return grid_points() * design_rows(); }
   std::uint64_t run_count() const { return sample_count() * variants.size(); }
-  std::size_t variant_index(const std::string& name) const;  // throws std::out_of_range
+  // Throws std::out_of_range listing the valid names.
+  std::size_t variant_index(const std::string& name) const;
 };
 
 // Validate and build; throws ValidationError listing every issue (pointers into the study file).
