@@ -83,6 +83,12 @@ def run_test(src, build_dir, spec, timeout):
         r = subprocess.run(cmd, cwd=src, env=env, capture_output=True, text=True, timeout=timeout)
         ok = r.returncode == 0
         detail = failed_names(r.stdout + r.stderr, kind)
+        # A filter that selects nothing "passes" and would let every mutant survive.
+        if kind == "gtest" and "[==========] 0 tests from 0 test suites ran" in r.stdout:
+            ok, detail = False, "the filter matches no test"
+        if kind == "pytest" and (r.returncode == 5 or " deselected" in r.stdout
+                                 and " passed" not in r.stdout):
+            ok, detail = False, "the selection matches no test"
     except subprocess.TimeoutExpired:
         ok, detail = False, "timeout"
     return ok, detail, time.time() - t0
