@@ -35,6 +35,10 @@ namespace tolerance {
 // 1e-12 allows ~1e4 ulps of accumulated round-off at unit scale.
 inline constexpr double kRoundOff = 1e-12;
 
+// A sample mean compared with its exact expectation, in units of its standard deviation: 5 sd is
+// a 1-in-1.7e6 miss for a correct generator (the seed is fixed, so it is a bound, not a flake).
+inline constexpr double kStatistical5Sigma = 5.0;
+
 // --- model (engine/src/model) ---------------------------------------------------------------
 // Same physics by two formulations (body vs inertial frame, matrix inverses of inertia with
 // condition ~2): round-off of O(100) intermediate terms, relative to the largest term.
