@@ -315,7 +315,14 @@ int run_and_kill_a_rank(int ranks, const std::vector<std::string>& args, std::ui
 // single-machine bits, on one machine and under MPI.
 TEST(MpiRun, KilledRankLeavesAPartialThatResumesToTheSameBits) {
   const auto d = scratch_dir("kill");
-  const auto study = (kData / "kill.json").string();
+  // kill.json with 10 s flights: at 1 s the 160 runs end in ~0.2 s on an idle machine, before the
+  // progress bar shows the runs the kill waits for (seen in CI: the job finished, no partial).
+  std::string text = slurp(kData / "kill.json");
+  const std::string one_second = "\"duration\": 1.0";
+  ASSERT_NE(text.find(one_second), std::string::npos);
+  text.replace(text.find(one_second), one_second.size(), "\"duration\": 10.0");
+  const auto study = (d / "kill10.json").string();
+  std::ofstream(study) << text;
   ASSERT_EQ(run_one({study, "-o", (d / "ref.h5").string(), "--progress", "none"}, d / "log"), 0)
       << slurp(d / "log");
   for (const bool resume_under_mpi : {false, true}) {

@@ -11,6 +11,7 @@
 #include <gnu/libc-version.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -105,7 +106,10 @@ const std::string& fresh_csv(const GoldenCase& g) {
   static std::map<std::string, std::string> cache;
   auto it = cache.find(g.name);
   if (it != cache.end()) return it->second;
-  const fs::path dir = fs::path(QUADMC_BINARY_DIR) / "test-scratch" / "golden" / g.name;
+  // One folder per process: ctest runs the Matches and BitExact tests of a case at once, and two
+  // runs on one output are refused (the output lock), as they must be.
+  const fs::path dir = fs::path(QUADMC_BINARY_DIR) / "test-scratch" / "golden" /
+                       (std::string(g.name) + "-" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "results.h5";
