@@ -163,7 +163,8 @@ Study parse(const json& j, const ParseOptions& options) {
               });
           if (added != fly_warnings.end() &&
               std::none_of(s.warnings.begin(), s.warnings.end(),
-                           [&](const Issue& x) { return x.pointer == where; }))
+                           // clang 14 cannot capture a structured binding itself: an init-capture.
+                           [&at = where](const Issue& x) { return x.pointer == at; }))
             s.warnings.push_back({where, "can take " + config::brief(value) + " at " +
                                              s.parameters[a].pointer + ": " + added->message});
         }

@@ -374,31 +374,51 @@ TEST(Durability, AnEmptyOutputPathIsRefusedBeforeFlying) {
     EXPECT_EQ(e.path().filename(), "log") << "left behind: " << e.path();
 }
 
-TEST(Durability, LongVariantNamesAreStoredWhole) {
+// Variant names are checked up front (at most 63 bytes, the study's rule: a longer one is refused
+// with its pointer before anything flies), and names of the full length are stored whole: two
+// that differ only in their last byte stay two names.
+TEST(Durability, LongVariantNamesAreStoredWholeOrRefusedUpFront) {
   const auto d = scratch_dir("names");
-  const std::string a(80, 'a'), b = std::string(70, 'a') + "bbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbb";
-  std::ofstream(d / "study.json") << R"({"name": "long-names", "seed": 1,
+  const auto study = [&](const std::string& a, const std::string& b) {
+    std::ofstream(d / "study.json") << R"({"name": "long-names", "seed": 1,
     "base": {"scenario": {"duration": 1.0, "maneuver_start": 0.5}},
     "sampling": {"samples": 1},
     "factors": {"variants": {")" << a
-                                  << R"(": {"gyro": true}, ")" << b
-                                  << R"(": {"drag": true}}, "reference": ")" << a << R"("}})";
+                                    << R"(": {"gyro": true}, ")" << b
+                                    << R"(": {"drag": true}}, "reference": ")" << a << R"("}})";
+  };
   const fs::path out = d / "r.h5";
+  study(std::string(80, 'a'), std::string(63, 'b'));
+  EXPECT_EQ(run({"run", (d / "study.json").string(), "-o", out.string(), "--progress", "none"},
+                d / "log"),
+            2);
+  EXPECT_TRUE(contains(slurp(d / "log"), "at most 63 bytes")) << slurp(d / "log");
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  EXPECT_FALSE(fs::exists(out));
+
+  const std::string a = std::string(62, 'a') + "x", b = std::string(62, 'a') + "y";
+  study(a, b);
   ASSERT_EQ(run({"run", (d / "study.json").string(), "-o", out.string(), "--progress", "none"},
                 d / "log"),
             0)
       << slurp(d / "log");
   const auto r = io::read_results(out);
   ASSERT_EQ(r.variants.size(), 2u);
-  std::vector<std::string> names{r.variants[0].name, r.variants[1].name};
-  std::sort(names.begin(), names.end());
-  EXPECT_EQ(names[0], a);
-  EXPECT_EQ(names[1], b);
+  std::vector<std::string> got{r.variants[0].name, r.variants[1].name};
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got[0], a);
+  EXPECT_EQ(got[1], b);
 }
 
 TEST(Durability, SigtermFlushesAndSaysHowToResume) {
   const auto d = scratch_dir("sigterm");
-  const auto study = (kData / "kill.json").string();
+  // kill.json with 10 s flights: its 1 s flights can all end within the wait on an idle machine.
+  std::string text = slurp(kData / "kill.json");
+  const std::string one_second = "\"duration\": 1.0";
+  ASSERT_NE(text.find(one_second), std::string::npos);
+  text.replace(text.find(one_second), one_second.size(), "\"duration\": 10.0");
+  const auto study = (d / "kill10.json").string();
+  std::ofstream(study) << text;
   const fs::path out = d / "r.h5";
   const pid_t pid = spawn({"run", study, "-o", out.string(), "--threads", "1", "--progress", "none",
                            "--flush-every", "1000"},
@@ -412,24 +432,38 @@ TEST(Durability, SigtermFlushesAndSaysHowToResume) {
   EXPECT_TRUE(contains(slurp(d / "log"), "--resume")) << slurp(d / "log");
 }
 
+// The largest limit a study may set (1e9 s; the runner counts in nanoseconds) is no limit at all:
+// it used to overflow the duration_cast and mark every run timeout. Above it: refused up front.
 TEST(Durability, AHugeRunTimeLimitIsNoLimit) {
   const auto d = scratch_dir("timelimit");
-  std::ofstream(d / "study.json") << R"({"name": "long-limit", "seed": 1,
+  const auto study = [&](const char* limit) {
+    std::ofstream(d / "study.json") << R"({"name": "long-limit", "seed": 1,
     "base": {"scenario": {"duration": 1.0, "maneuver_start": 0.5}},
     "sampling": {"samples": 1}, "factors": {"one_at_a_time": ["drag"]},
-    "outputs": {"run_time_limit_s": 1e10}})";
+    "outputs": {"run_time_limit_s": )"
+                                    << limit << "}}";
+  };
+  study("1e9");
   ASSERT_EQ(
       run({"run", (d / "study.json").string(), "-o", (d / "r.h5").string(), "--progress", "none"},
           d / "log"),
       0)
       << slurp(d / "log");
   for (const auto st : io::read_results(d / "r.h5").status) EXPECT_EQ(st, 0);
+  study("1e10");
+  EXPECT_EQ(
+      run({"run", (d / "study.json").string(), "-o", (d / "r2.h5").string(), "--progress", "none"},
+          d / "log"),
+      2);
+  EXPECT_TRUE(contains(slurp(d / "log"), "/outputs/run_time_limit_s")) << slurp(d / "log");
 }
 
 TEST(Durability, InfoListsFailedRuns) {
   const auto d = scratch_dir("infofailed");
-  std::ofstream(d / "study.json") << R"({"name": "heavy", "seed": 1,
-    "base": {"scenario": {"duration": 1.0, "maneuver_start": 0.5}, "vehicle": {"mass": 1e6}},
+  // A 4 Hz controller cannot hold the vehicle: it tips over or crashes (a vehicle too heavy to
+  // lift, used before, is now refused up front by the study's checks).
+  std::ofstream(d / "study.json") << R"({"name": "slow-control", "seed": 1,
+    "base": {"scenario": {"duration": 2.0, "maneuver_start": 0.2}, "controller": {"rate_hz": 4}},
     "sampling": {"samples": 2}, "factors": {"one_at_a_time": ["drag"]}})";
   ASSERT_EQ(
       run({"run", (d / "study.json").string(), "-o", (d / "r.h5").string(), "--progress", "none"},
@@ -438,9 +472,12 @@ TEST(Durability, InfoListsFailedRuns) {
       << slurp(d / "log");
   ASSERT_EQ(run({"info", (d / "r.h5").string()}, d / "info"), 0);
   const auto info = slurp(d / "info");
-  EXPECT_TRUE(contains(info, "grounded: 4")) << info;
+  // Counts per status, then one line per failed run: sample, variant, status, message.
+  EXPECT_TRUE(contains(info, "tilt_exceeded: 2")) << info;
+  EXPECT_TRUE(contains(info, "crashed: 2")) << info;
   EXPECT_TRUE(contains(info, "failed runs  4")) << info;
-  EXPECT_TRUE(contains(info, "never left the ground")) << info;
+  EXPECT_TRUE(contains(info, "simplified       tilt_exceeded  rotor axis")) << info;
+  EXPECT_TRUE(contains(info, "drag             crashed        altitude after lift-off")) << info;
 }
 
 TEST(Durability, APartialHeldByALiveRunIsNotCalledDamaged) {
