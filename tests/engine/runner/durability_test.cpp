@@ -166,6 +166,10 @@ TEST(Durability, DiskFullAtEveryWriteLosesNothingAndResumesToTheSameBits) {
   ASSERT_EQ(run(run_args(study, d / "whole.h5"), d / "log"), 0) << slurp(d / "log");
   SmallDisk disk(d / "disk");
   if (!disk.mounted) GTEST_SKIP() << "cannot mount a tmpfs (needs root): " << std::strerror(errno);
+  // After a failed H5Fclose the engine skips HDF5's exit cleanup on purpose (it crashes there),
+  // so HDF5's own allocations are still held at exit: not a leak of ours. Under the sanitizer
+  // build, LeakSanitizer would turn every ENOSPC exit 2 into its own exit code.
+  setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
   int failed_runs = 0;
   // From nothing free to more than a whole run needs (partial + side files + final file), in
   // steps smaller than one side file: the disk fills at every kind of write.
