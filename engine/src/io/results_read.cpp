@@ -160,10 +160,16 @@ void probe_results(const fs::path& p) {
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (WIFSIGNALED(status))
+  // The child exits 0 whenever its reads return or throw; anything else (a signal, or a checker
+  // such as AddressSanitizer ending it on a bad memory access inside HDF5) means the library
+  // cannot read this file safely.
+  if (WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) != 0)) {
+    const std::string how = WIFSIGNALED(status) ? std::string(strsignal(WTERMSIG(status)))
+                                                : "the reader stopped with exit status " +
+                                                      std::to_string(WEXITSTATUS(status));
     throw std::runtime_error(p.string() + " is damaged: reading it crashes the HDF5 library (" +
-                             strsignal(WTERMSIG(status)) +
-                             "); a .partial cannot be resumed: start over with --force");
+                             how + "); a .partial cannot be resumed: start over with --force");
+  }
 }
 
 std::vector<Trajectory> read_trajectories(const fs::path& p, std::uint64_t sample) {
