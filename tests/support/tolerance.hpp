@@ -39,6 +39,10 @@ inline constexpr double kRoundOff = 1e-12;
 // a 1-in-1.7e6 miss for a correct generator (the seed is fixed, so it is a bound, not a flake).
 inline constexpr double kStatistical5Sigma = 5.0;
 
+// The trapezoid rule on exp(-6 t) at h = 1 ms: its relative error is h^2 f''/(12 f) = 3e-6;
+// 1e-5 relative leaves a margin of 3 (metrics_test, windowed rms of a decaying step).
+inline constexpr double kTrapezoidDecay = 1e-5;
+
 // --- model (engine/src/model) ---------------------------------------------------------------
 // Same physics by two formulations (body vs inertial frame, matrix inverses of inertia with
 // condition ~2): round-off of O(100) intermediate terms, relative to the largest term.

@@ -107,6 +107,9 @@ void check(const FlightConfig& cfg, std::vector<Issue>& issues, const std::strin
   positive("/controller/max_rotor_speed", cfg.controller.max_rotor_speed);
   positive("/controller/derivative_cutoff", cfg.controller.derivative_cutoff);
   positive("/controller/derivative_damping", cfg.controller.derivative_damping);
+  non_negative("/metrics/window_start", cfg.metrics.window_start);
+  non_negative("/metrics/hover_window_start", cfg.metrics.hover_window_start);
+  non_negative("/metrics/maneuver_skip", cfg.metrics.maneuver_skip);
   const auto& in = cfg.integrator;
   positive("/integrator/dt", in.dt);
   positive("/integrator/rel_tol", in.rel_tol);

@@ -125,6 +125,12 @@ void fields(V& v, Integrator& x) {
   v("abs_tol", x.abs_tol);
 }
 template <class V>
+void fields(V& v, MetricWindows& x) {
+  v("window_start", x.window_start);
+  v("hover_window_start", x.hover_window_start);
+  v("maneuver_skip", x.maneuver_skip);
+}
+template <class V>
 void fields(V& v, FlightConfig& x) {
   v("vehicle", x.vehicle);
   v("motor", x.motor);
@@ -132,6 +138,7 @@ void fields(V& v, FlightConfig& x) {
   v("controller", x.controller);
   v("scenario", x.scenario);
   v("integrator", x.integrator);
+  v("metrics", x.metrics);
 }
 template <class V>
 void fields(V& v, Factors& x) {

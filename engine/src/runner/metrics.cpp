@@ -11,6 +11,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = 180.0 / std::numbers::pi;
+constexpr double kNoTilt = 2.0;  // min_cos_tilt_ before any sample of the window (a cosine is <= 1)
 
 // Integrand slots (the order of MetricsAccumulator::Row).
 enum Slot : std::size_t {
@@ -23,8 +24,9 @@ enum Slot : std::size_t {
   s_roll_dev,
   s_pitch_dev,
   s_yaw_dev,
-  s_velocity_error,  // manoeuvre phase only
-  s_altitude_error,  // hover phase only
+  s_velocity_error,  // manoeuvre window only
+  s_altitude_error,  // hover window only
+  s_position_error,  // hover window only
   s_rotor_speed_sq,
   s_power,
   s_saturation,
@@ -59,13 +61,20 @@ const std::vector<io::MetricSpec>& metric_specs() {
                                      "difference wrapped into [-pi, pi]") +
                              rule};
     v[rms_velocity_error] = {"rms_velocity_error", "m/s",
-                             std::string("sqrt of the time mean over the manoeuvre phase "
-                                         "(t >= maneuver_start) of |v_desired - v|^2, inertial") +
+                             std::string("sqrt of the time mean over the manoeuvre window "
+                                         "(t >= maneuver_start + metrics.maneuver_skip) of "
+                                         "|v_desired - v|^2, inertial") +
                                  rule};
     v[rms_altitude_error_hover] = {"rms_altitude_error_hover", "m",
-                                   std::string("sqrt of the time mean over the hover phase "
-                                               "(t < maneuver_start, take-off included) of "
-                                               "(y - hover_altitude)^2") +
+                                   std::string("sqrt of the time mean over the hover window "
+                                               "(metrics.hover_window_start <= t < "
+                                               "maneuver_start) of (y - hover_altitude)^2") +
+                                       rule};
+    v[rms_position_error_hover] = {"rms_position_error_hover", "m",
+                                   std::string("sqrt of the time mean over the hover window "
+                                               "(metrics.hover_window_start <= t < "
+                                               "maneuver_start) of |xi - (0, hover_altitude, "
+                                               "0)|^2, inertial position") +
                                        rule};
     v[final_position_error] = {"final_position_error", "m",
                                "|xi(t_end) - xi_desired(t_end)|, xi_desired = (0, hover_altitude, "
@@ -73,7 +82,7 @@ const std::vector<io::MetricSpec>& metric_specs() {
                                "rule on the integrator grid)"};
     v[max_tilt_deg] = {"max_tilt_deg", "deg",
                        "largest angle between the rotor axis (body Y) and the vertical, "
-                       "acos(cos(gamma) cos(theta)), over the integrator steps"};
+                       "acos(cos(gamma) cos(theta)), over the integrator steps of the window"};
     v[yaw_drift_deg] = {"yaw_drift_deg", "deg",
                         "wrap(psi(t_end) - desired_yaw), signed, at the end of the flight"};
     v[int_rotor_speed_sq] = {"int_rotor_speed_sq", "rad^2/s",
@@ -173,6 +182,7 @@ void MetricsAccumulator::integrands(const flight::StepSample& s, Row& f) const {
   f[s_velocity_error] = (s.desired_velocity - s.velocity_inertial).squaredNorm();
   const double dy = s.position.y() - cfg_.scenario.hover_altitude;
   f[s_altitude_error] = dy * dy;
+  f[s_position_error] = s.position.x() * s.position.x() + dy * dy + s.position.z() * s.position.z();
   double w2 = 0.0, p = 0.0;
   for (int k = 0; k < kRotors; ++k) {
     w2 += s.rotor_speed[k] * s.rotor_speed[k];
@@ -194,7 +204,7 @@ void MetricsAccumulator::on_start(const flight::StepSample& s) {
   vd_prev_ = s.desired_velocity;
   last_position_ = s.position;
   last_yaw_ = s.euler.z();
-  min_cos_tilt_ = cos_tilt(s);
+  min_cos_tilt_ = s.t >= cfg_.metrics.window_start - kWindowSlack ? cos_tilt(s) : kNoTilt;
   // The flight checked the ratio before starting; a config it rejects never gets here.
   ratio_ = flight::control_ratio(cfg_);
   updates_ = saturated_updates_ = 0;
@@ -207,16 +217,27 @@ void MetricsAccumulator::on_step(const flight::StepSample& s) {
   Row f;
   integrands(s, f);
   const double h = s.t - t_prev_;
-  for (std::size_t j = 0; j < kIntegrands; ++j) {
-    if (j == s_velocity_error && !prev_maneuvering_) continue;
-    if (j == s_altitude_error && prev_maneuvering_) continue;
-    sum_[j] += 0.5 * (f_prev_[j] + f[j]) * h;
+  // The interval [t_prev_, s.t] belongs to the windows of its left end.
+  const auto& w = cfg_.metrics;
+  const bool in_window = t_prev_ >= w.window_start - kWindowSlack;
+  const bool in_hover =
+      in_window && !prev_maneuvering_ && t_prev_ >= w.hover_window_start - kWindowSlack;
+  const bool in_maneuver = in_window && prev_maneuvering_ &&
+                           t_prev_ >= cfg_.scenario.maneuver_start + w.maneuver_skip - kWindowSlack;
+  if (in_window) {
+    for (std::size_t j = 0; j < kIntegrands; ++j) {
+      if (j == s_velocity_error && !in_maneuver) continue;
+      if ((j == s_altitude_error || j == s_position_error) && !in_hover) continue;
+      sum_[j] += 0.5 * (f_prev_[j] + f[j]) * h;
+    }
+    if (in_hover) hover_time_ += h;
+    if (in_maneuver) maneuver_time_ += h;
+    total_time_ += h;
   }
-  (prev_maneuvering_ ? maneuver_time_ : hover_time_) += h;
-  total_time_ += h;
+  // acos is decreasing: the largest tilt has the smallest cosine (one acos at the end). Samples
+  // (not intervals) count from the window start on.
+  if (s.t >= w.window_start - kWindowSlack) min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt(s));
   if (prev_maneuvering_) desired_position_ += 0.5 * (vd_prev_ + s.desired_velocity) * h;
-  // acos is decreasing: the largest tilt has the smallest cosine (one acos at the end).
-  min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt(s));
   f_prev_ = f;
   t_prev_ = s.t;
   prev_maneuvering_ = s.maneuvering;
@@ -224,7 +245,9 @@ void MetricsAccumulator::on_step(const flight::StepSample& s) {
   last_position_ = s.position;
   last_yaw_ = s.euler.z();
   // The sample after integrator step n = index_ - 1 carries the command of the update at step
-  // n - n % ratio; a new period begins when n % ratio == 0.
+  // n - n % ratio, made at the interval's left end; a new period begins when n % ratio == 0.
+  // Only the updates (and periods) in the window count.
+  if (!in_window) return;
   if ((index_ - 1) % static_cast<std::size_t>(ratio_) == 0) {
     if (updates_ > 0) {
       saturated_updates_ += period_saturated_ ? 1 : 0;
@@ -251,8 +274,10 @@ MetricValues MetricsAccumulator::finish(const flight::Outcome& own,
   for (std::size_t j = s_rotor1; j <= s_yaw_dev; ++j) m[j] = differences ? sum_[j] : kNaN;
   m[rms_velocity_error] = std::sqrt(sum_[s_velocity_error] / maneuver_time_);
   m[rms_altitude_error_hover] = std::sqrt(sum_[s_altitude_error] / hover_time_);
+  m[rms_position_error_hover] = std::sqrt(sum_[s_position_error] / hover_time_);
   m[final_position_error] = (last_position_ - desired_position_).norm();
-  m[max_tilt_deg] = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0)) * kDeg;
+  m[max_tilt_deg] =
+      min_cos_tilt_ == kNoTilt ? kNaN : std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0)) * kDeg;
   m[yaw_drift_deg] = wrap_angle(last_yaw_ - cfg_.scenario.desired_yaw) * kDeg;
   m[int_rotor_speed_sq] = sum_[s_rotor_speed_sq];
   m[energy_J] = sum_[s_power];

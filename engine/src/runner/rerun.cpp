@@ -54,8 +54,18 @@ RerunReport rerun(const fs::path& results, const RerunOptions& o) {
                              " (another shard, or an unfinished run)");
   const auto damaged = io::damaged_samples(stored);
   const bool sample_damaged = std::find(damaged.begin(), damaged.end(), k) != damaged.end();
-  const study::Study s = study::parse_study(nlohmann::json::parse(stored.study_json));
-  if (io::sha256_hex(s.canonical.dump()) != stored.study_sha256)
+  // A study stored before numerics version 3 has no metric windows: its metrics were the whole
+  // phases, i.e. all windows 0 (docs/metrics.md, "Windows"); its canonical form had no such key.
+  nlohmann::json stored_study = nlohmann::json::parse(stored.study_json);
+  const bool no_windows = stored_study.contains("base") && stored_study["base"].is_object() &&
+                          !stored_study["base"].contains("metrics");
+  if (no_windows)
+    stored_study["base"]["metrics"] = {
+        {"window_start", 0.0}, {"hover_window_start", 0.0}, {"maneuver_skip", 0.0}};
+  const study::Study s = study::parse_study(stored_study);
+  nlohmann::json rebuilt = s.canonical;
+  if (no_windows) rebuilt["base"].erase("metrics");
+  if (io::sha256_hex(rebuilt.dump()) != stored.study_sha256)
     throw std::runtime_error("the study stored in " + results.string() +
                              " does not rebuild to the same canonical form (engine changed?)");
   const std::size_t V = s.variants.size();

@@ -76,6 +76,30 @@ void check_flyable(const FlightConfig& cfg, std::vector<config::Issue>& errors,
                         "found " + json(cfg.scenario.maneuver_start).dump() +
                             " s, at or after the end of the scenario (duration " +
                             json(cfg.scenario.duration).dump() + " s): the flights only hover"});
+  // Metric windows that hold no interval give NaN metrics (docs/metrics.md, "Windows").
+  const auto& mw = cfg.metrics;
+  const double end = cfg.scenario.duration;
+  const double hover_end = std::min(cfg.scenario.maneuver_start, end);
+  if (mw.window_start >= end) {
+    warnings.push_back({prefix + "/metrics/window_start",
+                        "found " + json(mw.window_start).dump() +
+                            " s, at or after the end of the flight (duration " + json(end).dump() +
+                            " s): every windowed metric is NaN or 0"});
+  } else if (std::max(mw.window_start, mw.hover_window_start) >= hover_end) {
+    warnings.push_back({prefix + "/metrics/hover_window_start",
+                        "found " + json(mw.hover_window_start).dump() +
+                            " s, at or after the end of the hover phase (" +
+                            json(hover_end).dump() +
+                            " s): the hover window is empty, rms_altitude_error_hover and "
+                            "rms_position_error_hover are NaN"});
+  }
+  if (mw.window_start < end && cfg.scenario.maneuver_start < end &&
+      std::max(mw.window_start, cfg.scenario.maneuver_start + mw.maneuver_skip) >= end)
+    warnings.push_back({prefix + "/metrics/maneuver_skip",
+                        "found " + json(mw.maneuver_skip).dump() + " s after maneuver_start " +
+                            json(cfg.scenario.maneuver_start).dump() +
+                            " s, at or after the end of the flight (duration " + json(end).dump() +
+                            " s): the manoeuvre window is empty, rms_velocity_error is NaN"});
 }
 
 namespace {

@@ -43,6 +43,7 @@ TEST(ConfigJson, EveryFieldOfEveryStructIsSerialized) {
   EXPECT_EQ(j["scenario"]["velocity"][0].size(), field_count<AxisCommand>());
   EXPECT_EQ(j["scenario"]["velocity"][0]["sines"][0].size(), field_count<Sinusoid>());
   EXPECT_EQ(j["integrator"].size(), field_count<Integrator>());
+  EXPECT_EQ(j["metrics"].size(), field_count<MetricWindows>());
   EXPECT_EQ(to_json(Factors{}).size(), field_count<Factors>());
   EXPECT_EQ(to_json(Factors{}).size(), kFactorNames.size());
 }

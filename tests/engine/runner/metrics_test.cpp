@@ -6,6 +6,7 @@
 #include <functional>
 #include <numbers>
 
+#include "quadmc/flight/flight.hpp"
 #include "support/tolerance.hpp"
 
 namespace quadmc::runner {
@@ -189,6 +190,171 @@ TEST(Metrics, FailuresMakeDifferencesNaNAndRecordTheTime) {
   const auto vs = mshort.finish(Outcome{Status::crashed, 0.4, 40, "crashed"}, Status::ok);
   EXPECT_TRUE(std::isnan(vs[e_rotor3]));
   EXPECT_EQ(vs[failure_time], 0.4);
+}
+
+// The metric windows (FlightConfig::metrics, docs/metrics.md "Windows") on known trajectories.
+MetricWindows legacy_windows() {
+  MetricWindows w;
+  w.window_start = w.hover_window_start = w.maneuver_skip = 0.0;
+  return w;
+}
+
+// A velocity error of 3 m/s for the first second of the manoeuvre (a step transient), 0.5 after:
+// the 1 s skip leaves exactly 0.5; the whole phase mixes both.
+TEST(MetricWindows, TheManoeuvreWindowExcludesTheStep) {
+  FlightConfig cfg;
+  cfg.scenario.maneuver_start = 5.0;
+  cfg.metrics.maneuver_skip = 1.0;
+  const double h = 0.01;
+  const Synthetic s{h, 1000,
+                    [](double t, StepSample& x) {
+                      const bool maneuvering = t >= 5.0;
+                      const double e = !maneuvering ? 0.0 : (t < 6.0 - 0.005 ? 3.0 : 0.5);
+                      x.desired_velocity = {maneuvering ? 1.0 : 0.0, 0.0, 0.0};
+                      x.velocity_inertial = {x.desired_velocity.x() - e, 0.0, 0.0};
+                    },
+                    5.0};
+  MetricsAccumulator skipped(cfg, nullptr);
+  FlightConfig whole_cfg = cfg;
+  whole_cfg.metrics = legacy_windows();
+  MetricsAccumulator whole(whole_cfg, nullptr);
+  fly_synthetic(s, {&skipped, &whole});
+  const double t = quadmc::test::tol(tol::kRoundOff);
+  EXPECT_NEAR(skipped.finish(ok_outcome(10.0), Status::ok)[rms_velocity_error], 0.5, t);
+  // Whole phase [5, 10]: 99 intervals at 9, the one ending at 6 at (9 + 0.25)/2, 400 at 0.25.
+  const double mean_sq = (99 * h * 9.0 + h * (9.0 + 0.25) / 2 + 400 * h * 0.25) / 5.0;
+  EXPECT_NEAR(whole.finish(ok_outcome(10.0), Status::ok)[rms_velocity_error], std::sqrt(mean_sq),
+              t);
+  // A skip past the end of the flight: an empty window, NaN (validate warns).
+  cfg.metrics.maneuver_skip = 6.0;
+  MetricsAccumulator empty(cfg, nullptr);
+  fly_synthetic(s, {&empty});
+  EXPECT_TRUE(std::isnan(empty.finish(ok_outcome(10.0), Status::ok)[rms_velocity_error]));
+}
+
+// A decaying step e(t) = exp(-3 (t - 5)) after the manoeuvre start (the closed loop's slowest
+// mode): the rms over [5 + skip, T] is sqrt((exp(-6 skip) - exp(-6 (T - 5))) / (6 (T - 5 - skip))).
+TEST(MetricWindows, TheWindowedRmsOfADecayingStepIsKnown) {
+  const double T = 10.0, h = 1e-3;
+  for (const double skip : {0.0, 0.5, 2.0}) {
+    FlightConfig cfg;
+    cfg.metrics.maneuver_skip = skip;
+    MetricsAccumulator m(cfg, nullptr);
+    fly_synthetic(
+        {h, 10000,
+         [](double t, StepSample& x) {
+           x.desired_velocity = {t >= 5.0 ? 1.0 : 0.0, 0.0, 0.0};
+           x.velocity_inertial = {t >= 5.0 ? 1.0 - std::exp(-3.0 * (t - 5.0)) : 0.0, 0.0, 0.0};
+         },
+         5.0},
+        {&m});
+    const double exact =
+        std::sqrt((std::exp(-6.0 * skip) - std::exp(-6.0 * (T - 5.0))) / (6.0 * (T - 5.0 - skip)));
+    EXPECT_NEAR(m.finish(ok_outcome(T), Status::ok)[rms_velocity_error], exact,
+                quadmc::test::tol(tol::kTrapezoidDecay) * exact)
+        << "skip " << skip;
+  }
+}
+
+// Take-off: on the ground (y = 0) until 2 s, then at 1 m with a horizontal offset of (0.3, 0.4):
+// the hover window from 3 s sees only the steady hover, 0 altitude and 0.5 m position error.
+TEST(MetricWindows, TheHoverWindowExcludesTakeOff) {
+  FlightConfig cfg;  // hover_altitude 1, maneuver_start 5, hover_window_start 3
+  const double h = 0.01;
+  const Synthetic s{h, 700,
+                    [](double t, StepSample& x) {
+                      const bool up = t >= 2.0 - 0.005;
+                      x.position = up ? Eigen::Vector3d(0.3, 1.0, 0.4) : Eigen::Vector3d::Zero();
+                    },
+                    5.0};
+  MetricsAccumulator steady(cfg, nullptr);
+  FlightConfig with_cfg = cfg;
+  with_cfg.metrics = legacy_windows();
+  MetricsAccumulator with_takeoff(with_cfg, nullptr);
+  fly_synthetic(s, {&steady, &with_takeoff});
+  const double t = quadmc::test::tol(tol::kRoundOff);
+  const auto v = steady.finish(ok_outcome(7.0), Status::ok);
+  EXPECT_NEAR(v[rms_altitude_error_hover], 0.0, t);
+  EXPECT_NEAR(v[rms_position_error_hover], 0.5, t);
+  // Hover phase [0, 5): 199 intervals on the ground (error^2 1), one (1 + 0.25)/2 or (1 + 0)/2,
+  // 300 in the air (0.25 or 0).
+  const auto w = with_takeoff.finish(ok_outcome(7.0), Status::ok);
+  EXPECT_NEAR(w[rms_altitude_error_hover], std::sqrt((199 * h + h / 2) / 5.0), t);
+  EXPECT_NEAR(w[rms_position_error_hover],
+              std::sqrt((199 * h + h * 1.25 / 2 + 300 * h * 0.25) / 5.0), t);
+}
+
+// window_start 0.5 s of a 2 s flight: integrals, time means, the largest tilt and the per-update
+// metrics see only [0.5, 2]; the final-state metrics do not depend on the window.
+TEST(MetricWindows, TheWindowStartAppliesToEveryAccumulatedMetric) {
+  FlightConfig cfg;  // dt 1 ms, 100 Hz: an update every 10 steps
+  cfg.metrics = legacy_windows();
+  cfg.metrics.window_start = 0.5;
+  FlightConfig whole_cfg = cfg;
+  whole_cfg.metrics.window_start = 0.0;
+  const double h = cfg.integrator.dt;
+  ReferenceTrack track;
+  ReferenceRecorder rec(track);
+  fly_synthetic({h, 2000, [](double, StepSample&) {}}, {&rec});
+  MetricsAccumulator windowed(cfg, &track), whole(whole_cfg, &track);
+  fly_synthetic({h, 2000,
+                 [h](double t, StepSample& x) {
+                   x.rotor_speed = {2.0, 0.0, 0.0, 0.0};
+                   const bool early = t < 0.45;
+                   x.euler = early ? Eigen::Vector3d(std::numbers::pi / 4, std::numbers::pi / 4, 0)
+                                   : Eigen::Vector3d::Zero();
+                   x.voltage_saturated = early ? 4 : 0;
+                   const long update = std::max(0L, std::lround(t / h) - 1) / 10;
+                   const double c = 200.0 + (early ? 50.0 * static_cast<double>(update % 2) : 0.0);
+                   x.rotor_speed_cmd = {c, c, c, c};
+                   x.position = {0.0, 1.0, 3.0};
+                 }},
+                {&windowed, &whole});
+  const auto v = windowed.finish(ok_outcome(2.0), Status::ok);
+  const auto w = whole.finish(ok_outcome(2.0), Status::ok);
+  const double t = quadmc::test::tol(tol::kRoundOff);
+  EXPECT_NEAR(v[e_rotor1], 4.0 * 1.5, 100 * t);  // (0 - 2)^2 over 1.5 s
+  EXPECT_NEAR(w[e_rotor1], 4.0 * 2.0, 100 * t);
+  EXPECT_NEAR(v[int_rotor_speed_sq], 4.0 * 1.5, 100 * t);
+  EXPECT_EQ(v[max_tilt_deg], 0.0);
+  EXPECT_NEAR(w[max_tilt_deg], 60.0, 1e-9);
+  EXPECT_EQ(v[saturation_fraction], 0.0);
+  EXPECT_GT(w[saturation_fraction], 0.2);
+  EXPECT_EQ(v[command_chatter], 0.0);
+  EXPECT_EQ(v[saturated_update_fraction], 0.0);
+  EXPECT_GT(w[command_chatter], 10.0);
+  EXPECT_EQ(v[final_position_error], w[final_position_error]);
+  EXPECT_EQ(v[yaw_drift_deg], w[yaw_drift_deg]);
+  // A window past the flight: no sample, the largest tilt is NaN.
+  cfg.metrics.window_start = 5.0;
+  MetricsAccumulator none(cfg, nullptr);
+  fly_synthetic({h, 2000, [](double, StepSample&) {}}, {&none});
+  EXPECT_TRUE(std::isnan(none.finish(ok_outcome(2.0), Status::ok)[max_tilt_deg]));
+}
+
+// The paper's scenario flown for real (simplified model, calm): the metric windows change what
+// is measured, not the flight, so one flight feeds both accumulators. With the whole phases
+// (numerics version 2 definitions) the take-off dominates the hover metrics and the step at
+// maneuver_start (|v_desired(5)| = sqrt(1.25) m/s) dominates rms_velocity_error; the default
+// windows measure the steady hover and the tracking.
+TEST(MetricWindows, DefaultWindowsMeasureTheSteadyPhasesOfThePapersFlight) {
+  const FlightConfig cfg;
+  FlightConfig legacy_cfg = cfg;
+  legacy_cfg.metrics = legacy_windows();
+  MetricsAccumulator steady(cfg, nullptr), legacy(legacy_cfg, nullptr);
+  flight::Observer* obs[] = {&steady, &legacy};
+  const auto out = flight::fly(cfg, Factors{}, nullptr, obs);
+  ASSERT_EQ(out.status, Status::ok) << out.message;
+  const auto v = steady.finish(out, Status::ok);
+  const auto w = legacy.finish(out, Status::ok);
+  // Whole-flight metrics are the same arithmetic with window_start 0: bit for bit.
+  for (const auto m : {e_rotor1, int_rotor_speed_sq, energy_J, saturation_fraction, max_tilt_deg,
+                       command_chatter, final_position_error})
+    EXPECT_EQ(v[m], w[m]) << metric_specs()[m].name;
+  EXPECT_GT(w[rms_altitude_error_hover], 0.25);                   // the climb from 0 to 1 m: 0.294
+  EXPECT_LT(v[rms_altitude_error_hover], 1e-3);                   // steady hover: 1.9e-4
+  EXPECT_LT(v[rms_position_error_hover], 1e-3);                   // calm: no drift, 1.9e-4
+  EXPECT_GT(w[rms_velocity_error], 3.0 * v[rms_velocity_error]);  // the step: 0.174 vs 0.023
 }
 
 }  // namespace

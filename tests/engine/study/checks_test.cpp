@@ -102,6 +102,44 @@ TEST(Flyable, AManoeuvreAfterTheEndAndANonRigidInertiaAreWarnings) {
   EXPECT_TRUE(mentions(s.warnings, "/base/vehicle/inertia/Izz", "rigid body"));
 }
 
+// Metric windows (docs/metrics.md, "Windows"): negative times are errors at their pointers, in
+// the same pass as the other base errors; windows that hold no interval are warnings.
+TEST(Flyable, MetricWindowsAreCheckedAtTheirPointers) {
+  const auto is = issues_of(
+      {{"name", "m"},
+       {"base",
+        {{"metrics",
+          {{"window_start", -1.0}, {"hover_window_start", -0.5}, {"maneuver_skip", -2.0}}},
+         {"scenario", {{"maneuver_start", -2.0}}}}}});
+  EXPECT_TRUE(mentions(is, "/base/metrics/window_start", ">= 0")) << format_issues(is);
+  EXPECT_TRUE(mentions(is, "/base/metrics/hover_window_start", ">= 0"));
+  EXPECT_TRUE(mentions(is, "/base/metrics/maneuver_skip", ">= 0"));
+  EXPECT_TRUE(mentions(is, "/base/scenario/maneuver_start", ">= 0"));
+  EXPECT_EQ(is.size(), 4u) << format_issues(is);
+  EXPECT_TRUE(
+      mentions(issues_of({{"name", "m"}, {"base", {{"metrics", {{"maneuver_skip", "2"}}}}}}),
+               "/base/metrics/maneuver_skip"));
+  EXPECT_TRUE(mentions(issues_of({{"name", "m"}, {"base", {{"metrics", {{"skip", 2.0}}}}}}),
+                       "/base/metrics/skip"));
+  // Defaults: both windows hold intervals of the default 25 s flight, no warning.
+  EXPECT_TRUE(parse_study({{"name", "d"}}).warnings.empty());
+  // A 6 s flight: the default 2 s skip after the manoeuvre start at 5 s leaves nothing.
+  const Study short_flight =
+      parse_study({{"name", "s"}, {"base", {{"scenario", {{"duration", 6.0}}}}}});
+  EXPECT_TRUE(
+      mentions(short_flight.warnings, "/base/metrics/maneuver_skip", "rms_velocity_error is NaN"))
+      << format_issues(short_flight.warnings);
+  EXPECT_EQ(short_flight.warnings.size(), 1u) << format_issues(short_flight.warnings);
+  // A manoeuvre at 2 s: the hover window [3, 2) is empty.
+  const Study early =
+      parse_study({{"name", "e"}, {"base", {{"scenario", {{"maneuver_start", 2.0}}}}}});
+  EXPECT_TRUE(mentions(early.warnings, "/base/metrics/hover_window_start", "hover window is empty"))
+      << format_issues(early.warnings);
+  const Study late =
+      parse_study({{"name", "l"}, {"base", {{"metrics", {{"window_start", 30.0}}}}}});
+  EXPECT_TRUE(mentions(late.warnings, "/base/metrics/window_start", "end of the flight"));
+}
+
 // A parameter no variant's flight reads is a warning naming why (issue 13 item 2).
 TEST(InertParameters, ParametersThatCannotChangeAnyFlightAreNamed) {
   const json params = {

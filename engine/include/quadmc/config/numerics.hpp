@@ -11,6 +11,11 @@ namespace quadmc {
 // 2: session 3: filtered-derivative PDD2 by default (controller.derivative, docs/controller.md);
 //    "raw" flights are unchanged bit for bit; new metrics command_chatter and
 //    saturated_update_fraction.
-inline constexpr int kNumericsVersion = 2;
+// 3: session 4: metric windows (FlightConfig::metrics, docs/metrics.md "Windows"):
+//    rms_velocity_error from 2 s after maneuver_start, the hover metrics from 3 s (after
+//    take-off), new metric rms_position_error_hover; flights unchanged bit for bit, and every
+//    other metric too (window_start 0). A stored study without metric windows reruns with all
+//    windows 0, the version-2 definitions.
+inline constexpr int kNumericsVersion = 3;
 
 }  // namespace quadmc

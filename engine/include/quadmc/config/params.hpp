@@ -152,6 +152,26 @@ struct Integrator {
   double abs_tol = 1e-12;  // dopri5 only
 };
 
+// Time windows of the per-run metrics (docs/metrics.md, "Windows"). They change what is measured,
+// never the flight. Times are absolute (t = 0 at the start on the ground) except maneuver_skip.
+// An integrator interval [t_{i-1}, t_i] is in a window when its left end is (times within
+// kWindowSlack of a window start count as at it: the grid t_i = i dt carries round-off).
+struct MetricWindows {
+  // s: every accumulated metric (integrals, time means, max_tilt_deg, the per-update ones) counts
+  // from here; 0 = the whole flight, the paper's e_k (Table I). The final-state metrics
+  // (final_position_error, yaw_drift_deg) and failure_time do not depend on it.
+  double window_start = 0.0;
+  // s: start of the steady hover window [hover_window_start, maneuver_start) of
+  // rms_altitude_error_hover and rms_position_error_hover; 3 s excludes the take-off (the climb
+  // to 1 m settles within ~2 s, docs/metrics.md). 0 = the hover phase with take-off.
+  double hover_window_start = 3.0;
+  // s after maneuver_start: rms_velocity_error is the mean over [maneuver_start + maneuver_skip,
+  // end], past the transient of the step in the desired velocity at maneuver_start. 0 = the
+  // whole manoeuvre phase (numerics version 2 and before).
+  double maneuver_skip = 2.0;
+};
+inline constexpr double kWindowSlack = 1e-9;  // s
+
 // Model-factor switches, MODEL.md section 3. All off = the paper's simplified model (20).
 struct Factors {
   bool gyro = false;           // G: rotor gyroscopic moment
@@ -172,6 +192,7 @@ struct FlightConfig {
   Controller controller;
   Scenario scenario;
   Integrator integrator;
+  MetricWindows metrics;
 };
 
 }  // namespace quadmc

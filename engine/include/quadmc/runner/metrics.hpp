@@ -1,7 +1,8 @@
 #pragma once
 // Per-run metrics (docs/metrics.md), accumulated on the fly by a flight observer, so no
 // trajectory is stored. Integration rule everywhere: the trapezoid rule on the integrator grid,
-// an interval [t_{i-1}, t_i] belonging to the phase (hover / manoeuvre) of its left end.
+// an interval [t_{i-1}, t_i] belonging to the phase (hover / manoeuvre) and to the time windows
+// (FlightConfig::metrics, MetricWindows) of its left end.
 //
 // Difference metrics (e_rotor*, int_sq_*_dev) compare a run with its sample's reference variant
 // step by step; the reference's signals come from a ReferenceTrack recorded while it flew.
@@ -31,6 +32,7 @@ enum Metric : std::size_t {
   int_sq_yaw_dev,
   rms_velocity_error,
   rms_altitude_error_hover,
+  rms_position_error_hover,
   final_position_error,
   max_tilt_deg,
   yaw_drift_deg,
@@ -93,7 +95,7 @@ class MetricsAccumulator final : public flight::Observer {
   MetricValues finish(const flight::Outcome& own, flight::Status reference_status) const;
 
  private:
-  static constexpr std::size_t kIntegrands = 14;
+  static constexpr std::size_t kIntegrands = 15;
   using Row = std::array<double, kIntegrands>;
   void integrands(const flight::StepSample& s, Row& f) const;
 
@@ -104,13 +106,14 @@ class MetricsAccumulator final : public flight::Observer {
   double t_prev_ = 0.0;
   bool prev_maneuvering_ = false;
   Row f_prev_{};
-  Row sum_{};  // integrals (phase-restricted ones by phase)
+  Row sum_{};  // integrals over their windows (phase-restricted ones over the phase's window)
+  // Summed interval lengths of the hover window, the manoeuvre window and the whole window.
   double hover_time_ = 0.0, maneuver_time_ = 0.0, total_time_ = 0.0;
   Eigen::Vector3d desired_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d vd_prev_ = Eigen::Vector3d::Zero();
   double last_yaw_ = 0.0;
-  double min_cos_tilt_ = 1.0;  // cos of the largest tilt so far
+  double min_cos_tilt_ = 1.0;  // cos of the largest tilt so far (in the window)
   // Per control update (every `ratio_` integrator steps, from the flight's own rule).
   long ratio_ = 1;
   long updates_ = 0;               // control periods begun so far
