@@ -3,11 +3,13 @@ tables, figures and HTML render (so a notebook can use it too)."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Sequence
 
 import numpy as np
 
+from . import inert as rinert
 from . import io as rio
 from . import paper
 from . import parameters
@@ -42,6 +44,11 @@ class Analysis:
     probabilities: List["probability.ProbabilityRow"] = field(default_factory=list)
     thresholds: List["probability.Threshold"] = field(default_factory=list)
     strata: Optional[np.ndarray] = None  # grid point of each kept sample (grid studies)
+    # Parameters no variant's flight depends on (inert.py): left out of every parameter analysis
+    # (res.params and res.param_pointers hold only the others; all_params every one, name ->
+    # pointer, for the listing).
+    inert: "rinert.InertCheck" = field(default_factory=lambda: rinert.InertCheck())
+    all_params: Dict[str, str] = field(default_factory=dict)
 
 
 def _per_sample_params(res: "rio.Results"):
@@ -240,6 +247,21 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
             level: float = st.DEFAULT_LEVEL,
             thresholds: Sequence["probability.Threshold"] = ()) -> Analysis:
     notes: List[str] = []
+    # Inert parameters are not analysed: their values cannot explain any difference between runs,
+    # so a correlation or a sensitivity index of one is noise at best (issue 13 item 2).
+    inert = rinert.check(res)
+    all_params = {n: res.param_pointers.get(n, "") for n in res.params}
+    full_res = res
+    if inert.inert:
+        res = dataclasses.replace(
+            res, params={k: v for k, v in res.params.items() if k not in inert.inert},
+            param_pointers={k: v for k, v in res.param_pointers.items() if k not in inert.inert})
+        for name, why in inert.inert.items():
+            notes.append(f"Parameter {name} is not analysed: {why} (the engine's verdict, from "
+                         f"{inert.detail}).")
+    elif inert.source is None:
+        notes.append("Whether a parameter can change any flight was not checked: "
+                     f"{inert.detail}. Every parameter is analysed.")
     pairing = st.pair_by_sample(res)
     design = st.design_of(res.variant_factors())
     reference = res.reference_variant()
@@ -266,7 +288,12 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
             continue
         effects.extend(rows)
         shares[metric] = sh
-    method, sens = _sensitivity(res, pairing, level, n_boot, seed, notes)
+    # On the full file: a saltelli design's blocks need every parameter's column; the inert
+    # parameters' rows are then dropped.
+    method, sens = _sensitivity(full_res, pairing, level, n_boot, seed, notes)
+    sens = [r for r in sens if r["parameter"] not in inert.inert]
+    if method is not None and not res.params:
+        method, sens = None, []
     spec = wind.wind_spec(res.study)
     sample = _trajectory_sample(res)
     sample_spec = wind.wind_spec({"base": res.sample_config(sample)}) \
@@ -281,5 +308,7 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
         a, [m for m in res.metrics if m in HEADLINE_METRICS], level)
     a.thresholds = list(thresholds)
     a.strata = strata
+    a.inert = inert
+    a.all_params = all_params
     a.probabilities = probability.by_variant(res, a.thresholds, level)
     return a

@@ -79,11 +79,17 @@ def definitions(a) -> list:
                [("table", ["metric", "units", "definition (from the file)"],
                  [[m, res.metric_units.get(m, ""), res.metric_definitions.get(m, "")]
                   for m in res.metrics])])]
-    if res.params:
-        blocks.append(("details", f"{len(res.params)} parameters: pointers and distributions",
+    pointers = a.all_params or dict(res.param_pointers)
+    names = list(pointers) or list(res.params)
+    if names:
+        def treated(n):
+            if n in a.inert.inert:
+                return "not analysed: cannot change any variant's flight"
+            return kinds.get(n, "")
+        blocks.append(("details", f"{len(names)} parameters: pointers and distributions",
                        [("table", ["parameter", "pointer", "distribution", "treated as"],
-                         [[n, res.param_pointers.get(n, ""), res.param_describe.get(n, ""),
-                           kinds.get(n, "")] for n in res.params])]))
+                         [[n, pointers.get(n, ""), res.param_describe.get(n, ""),
+                           treated(n)] for n in names])]))
     if not res.attrs.get("complete", 1):
         blocks.append(("p", "**This file is not complete** (an interrupted run or one shard): "
                             "the statistics cover only the runs in it."))

@@ -77,6 +77,10 @@ def _findings(a) -> list:
     items.append(f"{a.res.n_runs} runs, {pr.failed_runs.size} failed; {pr.samples.size} "
                  f"sample(s) analysed, {pr.excluded.size} excluded because a run failed.")
     items.extend(_probability_findings(a))
+    if a.inert.inert:
+        items.append("Not analysed, because no variant's flight depends on them: "
+                     + "; ".join(f"{n} ({why.split(': ', 1)[-1].split(';')[0]})"
+                                 for n, why in a.inert.inert.items()) + ".")
     by_metric: Dict[str, list] = {}
     for e in a.effects:
         by_metric.setdefault(e.metric, []).append(e)

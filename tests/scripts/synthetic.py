@@ -97,10 +97,13 @@ def write(path, *, n_samples: int = 10, variants=None,
           failures: Optional[Dict[Tuple[int, int], Tuple[int, str]]] = None,
           trajectory_samples: Sequence[int] = (0,), study: Optional[dict] = None,
           format_version: int = 1, seed: int = 7,
-          extra_metrics: Optional[Dict[str, str]] = None) -> str:
+          extra_metrics: Optional[Dict[str, str]] = None,
+          study_warnings: Optional[list] = None) -> str:
     """params: name -> (pointer, per-sample values). failures: (sample, variant) -> (status,
     message); failed runs get NaN metrics. extra_metrics: name -> units of metrics beyond
-    METRICS that metric_fn returns (e.g. the controller's command_chatter)."""
+    METRICS that metric_fn returns (e.g. the controller's command_chatter). study_warnings: the
+    root attribute of that name (a list of {pointer, message}); None leaves it out, as in files
+    written before numerics version 3."""
     names = METRICS + list(extra_metrics or {})
     units = {**UNITS, **(extra_metrics or {})}
     variants = variants if variants is not None else factorial_variants(
@@ -137,6 +140,8 @@ def write(path, *, n_samples: int = 10, variants=None,
                         "study_sha256": "0" * 64, "seed": np.uint64(seed),
                         "study_name": study.get("name", ""), "shard": "0/1", "complete": 1,
                         "sample_count": np.uint64(n_samples), "variant_count": np.uint64(nv)})
+        if study_warnings is not None:
+            f.attrs["study_warnings"] = json.dumps(study_warnings)
         g = f.create_group("runs")
         g.attrs["reference_variant"] = variants[0][0]
         g.attrs["row_order"] = "run_id = sample_id * variant_count + variant_id"

@@ -36,6 +36,7 @@ std::vector<std::string> recomputable_differences(const Results& a, const Result
   cmp(a.study_name == b.study_name, "study_name");
   cmp(a.study_json == b.study_json, "study_json");
   cmp(a.study_sha256 == b.study_sha256, "study_sha256");
+  cmp(a.study_warnings == b.study_warnings, "study_warnings");
   cmp(a.seed == b.seed, "seed");
   cmp(a.sample_count == b.sample_count, "sample_count");
   bool same_variants = a.variants.size() == b.variants.size();

@@ -80,6 +80,7 @@ Results read_results(const fs::path& p) {
   r.study_name = h5::attr_string(f, "study_name");
   r.study_json = h5::attr_string(f, "study_json");
   r.study_sha256 = h5::attr_string(f, "study_sha256");
+  if (h5::has_attr(f, "study_warnings")) r.study_warnings = h5::attr_string(f, "study_warnings");
   r.seed = h5::attr_u64(f, "seed");
   r.shard = h5::attr_string(f, "shard");
   r.complete = h5::attr_int(f, "complete") != 0;

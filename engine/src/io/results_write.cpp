@@ -73,6 +73,7 @@ void write_everything(hid_t f, const Results& r, const h5::Storage& st) {
   h5::set_attr(f, "study_name", r.study_name);
   h5::set_attr(f, "study_json", r.study_json);
   h5::set_attr(f, "study_sha256", r.study_sha256);
+  if (!r.study_warnings.empty()) h5::set_attr(f, "study_warnings", r.study_warnings);
   h5::set_attr_u64(f, "seed", r.seed);
   h5::set_attr(f, "shard", r.shard);
   h5::set_attr(f, "complete", static_cast<std::int64_t>(r.complete));

@@ -48,6 +48,10 @@ io::Results make_skeleton(const study::Study& s, const Shard& shard) {
   r.study_name = s.name;
   r.study_json = s.canonical.dump();
   r.study_sha256 = io::sha256_hex(r.study_json);
+  nlohmann::json warnings = nlohmann::json::array();
+  for (const auto& w : s.warnings)
+    warnings.push_back({{"pointer", w.pointer}, {"message", w.message}});
+  r.study_warnings = warnings.dump();
   r.numerics_version = kNumericsVersion;
   r.seed = s.seed;
   r.shard = shard.str();

@@ -15,8 +15,10 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
 #include "quadmc/io/h5.hpp"
 #include "quadmc/io/results.hpp"
+#include "quadmc/io/sha256.hpp"
 
 extern char** environ;
 
@@ -320,6 +322,58 @@ TEST(Cli, FailedRunsAreRecordedAndSetTheExitCode) {
   }
   EXPECT_EQ(run({"info", (d / "r.h5").string()}, d / "info"), 0);
   EXPECT_NE(slurp(d / "info").find("timeout: 4"), std::string::npos) << slurp(d / "info");
+}
+
+// A file of numerics version 2 has no metric windows in its study (its metrics were over the
+// whole phases): rerun rebuilds that study's canonical form and flies it with all windows 0, so
+// it compares within the cross-numerics tolerance instead of refusing the file. The run also
+// stores the study's warnings (here: the empty windows of a 3 s flight at their defaults).
+TEST(Cli, RerunOfAFileWithoutMetricWindowsFliesTheWholePhases) {
+  const auto d = scratch_dir("windows");
+  const std::string body = R"("seed": 4, "sampling": {"samples": 1},
+    "factors": {"one_at_a_time": ["drag"]}})";
+  std::ofstream(d / "whole.json") << R"({"name": "whole",
+    "base": {"scenario": {"duration": 3.0, "maneuver_start": 1.0},
+             "metrics": {"window_start": 0.0, "hover_window_start": 0.0, "maneuver_skip": 0.0}},)"
+                                  << body;
+  ASSERT_EQ(
+      run({"run", (d / "whole.json").string(), "-o", (d / "r.h5").string(), "--progress", "none"},
+          d / "log"),
+      0)
+      << slurp(d / "log");
+  EXPECT_EQ(io::read_results(d / "r.h5").study_warnings, "[]");
+  // The file as version 2 wrote it: no base.metrics in study_json, version 2.
+  auto study = nlohmann::json::parse(io::read_results(d / "r.h5").study_json);
+  study["base"].erase("metrics");
+  {
+    io::h5::Handle f = io::h5::open_file(d / "r.h5", true);
+    io::h5::set_attr(f, "study_json", study.dump());
+    io::h5::set_attr(f, "study_sha256", io::sha256_hex(study.dump()));
+    io::h5::set_attr(f, "numerics_version", std::int64_t{2});
+    f.close((d / "r.h5").string());
+  }
+  EXPECT_EQ(run({"rerun", (d / "r.h5").string(), "--sample", "0", "-o", (d / "b.h5").string()},
+                d / "rerun"),
+            0)
+      << slurp(d / "rerun");
+  EXPECT_NE(slurp(d / "rerun").find("within the cross-numerics tolerance"), std::string::npos)
+      << slurp(d / "rerun");
+  // The same flights with the default windows: a 3 s flight leaves both windows empty.
+  std::ofstream(d / "default.json") << R"({"name": "default",
+    "base": {"scenario": {"duration": 3.0, "maneuver_start": 1.0}},)"
+                                    << body;
+  ASSERT_EQ(
+      run({"run", (d / "default.json").string(), "-o", (d / "c.h5").string(), "--progress", "none"},
+          d / "log2"),
+      0);
+  EXPECT_NE(slurp(d / "log2").find("/base/metrics/maneuver_skip"), std::string::npos)
+      << slurp(d / "log2");
+  const auto c = io::read_results(d / "c.h5");
+  const auto warnings = nlohmann::json::parse(c.study_warnings);
+  ASSERT_EQ(warnings.size(), 2u) << c.study_warnings;
+  EXPECT_EQ(warnings[0]["pointer"], "/base/metrics/hover_window_start");
+  EXPECT_TRUE(std::isnan(c.metrics[c.metric_index("rms_velocity_error")][0]));
+  EXPECT_FALSE(std::isnan(c.metrics[c.metric_index("e_rotor1")][1]));
 }
 
 }  // namespace

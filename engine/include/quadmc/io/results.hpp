@@ -49,6 +49,10 @@ struct Results {
   std::int64_t numerics_version = kNumericsVersion;  // the arithmetic that produced the numbers
   std::string engine_version, git_commit, created_utc;
   std::string study_name, study_json, study_sha256;
+  // The study's validation warnings as a JSON array of {pointer, message} (what `quadmc
+  // validate --warnings-json` prints; the report reads the inert parameters from it). Empty when
+  // read from a file written before the attribute existed.
+  std::string study_warnings;
   std::uint64_t seed = 0;
   std::string shard = "0/1";  // "K/N": which samples this file was asked to run
   bool complete = false;      // true once every requested sample is done (final files)
