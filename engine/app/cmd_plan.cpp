@@ -53,7 +53,8 @@ Reference: docs/studies.md.)");
     try {
       s = study::load_study(opt->path, {study::ParseOptions{}.max_runs, opt->allow_large});
     } catch (const study::ValidationError& e) {
-      std::cerr << "quadmc plan: " << opt->path << ": " << e.issues.size() << " error(s)\n";
+      std::cerr << "quadmc plan: " << opt->path << ": "
+                << plural(e.issues.size(), "error", "errors") << "\n";
       for (const auto& i : e.issues)
         std::cerr << "  " << (i.pointer.empty() ? "(file)" : i.pointer) << ": " << i.message
                   << "\n";

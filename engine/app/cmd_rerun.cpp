@@ -54,8 +54,9 @@ version, within a documented tolerance (and saying so) for a file of another num
                 << runner::kCrossNumericsRelative << " (absolute " << runner::kCrossNumericsAbsolute
                 << "), not bit for bit (schemas/results.md, \"Numerics policy\").\n";
     for (const auto& m : r.mismatches) std::cout << "MISMATCH " << m << "\n";
-    std::cout << "sample " << a->sample << ": " << r.compared.size() << " variants compared, "
-              << (!r.mismatches.empty() ? std::to_string(r.mismatches.size()) + " differences"
+    std::cout << "sample " << a->sample << ": " << plural(r.compared.size(), "variant", "variants")
+              << " compared, "
+              << (!r.mismatches.empty() ? plural(r.mismatches.size(), "difference", "differences")
                   : r.bit_exact         ? "every metric identical bit for bit"
                                         : "every metric within the cross-numerics tolerance")
               << "; trajectories in " << a->output << "\n";

@@ -84,11 +84,11 @@ int run(const RunArgs& a, const std::string& command_line) {
               << "\nresume with:\n  " << command_line << " --resume\n";
     return 130;
   }
-  std::cerr << "wrote " << a.output << " (" << r.samples_total << " samples, " << r.runs_failed
-            << " failed runs)\n";
+  std::cerr << "wrote " << a.output << " (" << plural(r.samples_total, "sample", "samples") << ", "
+            << plural(r.runs_failed, "failed run", "failed runs") << ")\n";
   if (r.runs_failed) {
-    std::cerr << "quadmc run: " << r.runs_failed
-              << " runs did not fly the whole scenario; see `quadmc info " << a.output << "`\n";
+    std::cerr << "quadmc run: " << plural(r.runs_failed, "run", "runs")
+              << " did not fly the whole scenario; see `quadmc info " << a.output << "`\n";
     return kExitRunFailures;
   }
   return kExitOk;

@@ -14,10 +14,6 @@ namespace quadmc::app {
 
 namespace {
 
-std::string plural(std::uint64_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
 std::string percent(double f) {
   char buf[32];
   std::snprintf(buf, sizeof buf, f >= 0.01 ? "%.0f %%" : "%.2g %%", 100 * f);

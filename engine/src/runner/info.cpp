@@ -78,7 +78,8 @@ void print_info(const io::Results& r, std::ostream& os) {
     }
   }
   // Mean of each metric per variant over done runs with status ok and a finite value.
-  os << "metric means per variant (runs with status ok)\n";
+  os << "metric means per variant (runs with status ok; failed runs and NaN values are skipped, "
+        "- when none is left)\n";
   std::snprintf(buf, sizeof buf, "  %-26s", "metric");
   os << buf;
   for (const auto& v : r.variants) {
