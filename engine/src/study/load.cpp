@@ -84,7 +84,18 @@ Study load_study(const std::filesystem::path& path, const ParseOptions& options)
         {"", "cannot be read (missing, or no permission), expected a readable study file"}});
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_study(parse_json_text(ss.str()), options);
+  json j = parse_json_text(ss.str());
+  // Explicit variants keep the order they are written in (their variant ids): a json object
+  // sorts its keys, so the order is read from the text and written to /factors/order.
+  if (j.is_object() && j.contains("factors") && j["factors"].is_object() &&
+      j["factors"].contains("variants") && j["factors"]["variants"].is_object() &&
+      !j["factors"].contains("order")) {
+    const auto written = nlohmann::ordered_json::parse(ss.str());  // alive while iterated
+    json order = json::array();
+    for (const auto& [name, value] : written["factors"]["variants"].items()) order.push_back(name);
+    j["factors"]["order"] = std::move(order);
+  }
+  return parse_study(j, options);
 }
 
 }  // namespace quadmc::study

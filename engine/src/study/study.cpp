@@ -259,8 +259,19 @@ Study parse(const json& j, const ParseOptions& options) {
   json factors = j.contains("factors")
                      ? j["factors"]
                      : json{{"variants", {{"simplified", config::to_json(Factors{})}}}};
-  if (factors.contains("variants"))
+  if (factors.contains("variants")) {
     for (const auto& v : s.variants) factors["variants"][v.name] = config::to_json(v.factors);
+    // The variant order, only when it is not the names' sorted order: the canonical form (and
+    // hash) of a study whose variants sort as written is the one it had before /factors/order.
+    factors.erase("order");
+    json order = json::array();
+    bool sorted = true;
+    for (std::size_t i = 0; i < s.variants.size(); ++i) {
+      order.push_back(s.variants[i].name);
+      sorted = sorted && (i == 0 || s.variants[i - 1].name < s.variants[i].name);
+    }
+    if (!sorted) factors["order"] = std::move(order);
+  }
   factors["reference"] = s.variants[s.reference_variant].name;
   s.canonical = {{"name", s.name},
                  {"description", s.description},

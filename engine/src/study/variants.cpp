@@ -74,8 +74,8 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
     set.variants.push_back({"simplified", {}});
     return set;
   }
-  const std::vector<std::string> keys{"full_factorial", "one_at_a_time", "variants", "reference",
-                                      "baseline"};
+  const std::vector<std::string> keys{"full_factorial", "one_at_a_time", "variants",
+                                      "reference",      "baseline",      "order"};
   int forms = 0;
   // Toggles kept on in every generated variant (one_at_a_time and full_factorial only).
   Factors base;
@@ -105,7 +105,7 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
                             config::closest_key(key, keys) + "\"?)"});
       continue;
     }
-    if (key == "reference" || key == "baseline") continue;
+    if (key == "reference" || key == "baseline" || key == "order") continue;
     ++forms;
     if (key == "full_factorial") {
       const auto t = read_toggles(value, issues, prefix + "/full_factorial");
@@ -151,6 +151,45 @@ VariantSet read_variants(const json& j, std::vector<config::Issue>& issues,
                 {p + "/" + config::escape_pointer_token(name),
                  "same factors as variant \"" + other.name + "\", expected distinct variants"});
         set.variants.push_back({name, f});
+      }
+    }
+  }
+  // The order of explicit variants (= their variant ids). A JSON object has none once read, so
+  // load_study writes the order of the file's text here; without it, names sort alphabetically.
+  if (auto it = j.find("order"); it != j.end()) {
+    const std::string p = prefix + "/order";
+    if (!j.contains("variants")) {
+      issues.push_back({p,
+                        "found an order without explicit variants, expected it only with "
+                        "/factors/variants (generated variants have a fixed order)"});
+    } else if (!it->is_array()) {
+      issues.push_back({p, "found " + config::brief(*it) + ", expected an array of variant names"});
+    } else if (const auto& value = j["variants"]; value.is_object() && !value.empty()) {
+      std::vector<Variant> ordered;
+      bool ok = it->size() == set.variants.size();
+      for (std::size_t i = 0; ok && i < it->size(); ++i) {
+        const auto& n = (*it)[i];
+        const auto pos =
+            n.is_string()
+                ? std::find_if(set.variants.begin(), set.variants.end(),
+                               [&](const Variant& v) { return v.name == n.get<std::string>(); })
+                : set.variants.end();
+        const bool repeated = pos != set.variants.end() &&
+                              std::any_of(ordered.begin(), ordered.end(),
+                                          [&](const Variant& v) { return v.name == pos->name; });
+        if (pos == set.variants.end() || repeated) {
+          ok = false;
+          break;
+        }
+        ordered.push_back(*pos);
+      }
+      if (ok) {
+        set.variants = std::move(ordered);
+      } else {
+        std::string names;
+        for (const auto& v : set.variants) names += (names.empty() ? "" : ", ") + v.name;
+        issues.push_back({p, "found " + config::brief(*it) +
+                                 ", expected each variant name exactly once (" + names + ")"});
       }
     }
   }

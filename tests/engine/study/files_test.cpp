@@ -54,6 +54,15 @@ TEST(StudyFiles, ThePaperStudyIsTheTableOneCase) {
   const Study s = load_study(kRoot / "studies/paper-table1.json");
   EXPECT_EQ(s.sample_count(), 1u);
   ASSERT_EQ(s.variants.size(), 3u);
+  // In the order written (variant ids 0, 1, 2), kept by the canonical form for reruns.
+  EXPECT_EQ(s.variants[0].name, "simplified");
+  EXPECT_EQ(s.variants[1].name, "no_friction");
+  EXPECT_EQ(s.variants[2].name, "full");
+  EXPECT_EQ(s.canonical["factors"]["order"], json({"simplified", "no_friction", "full"}));
+  const Study again = parse_study(s.canonical);
+  EXPECT_EQ(again.variants[2].name, "full");
+  EXPECT_EQ(again.canonical.dump(), s.canonical.dump());
+  EXPECT_EQ(s.reference_variant, 0u);
   EXPECT_EQ(s.variants[s.reference_variant].factors, Factors{});
   const Factors no_friction = s.variants[s.variant_index("no_friction")].factors;
   EXPECT_TRUE(no_friction.gyro && no_friction.centripetal && !no_friction.drag &&

@@ -59,11 +59,35 @@ TEST(Variants, ExplicitVariantsAndNamedReference) {
                 {"full", {{"gyro", true}, {"centripetal", true}, {"drag", true}, {"wind", true}}}}},
               {"reference", "no_friction"}});
   ASSERT_EQ(v.variants.size(), 3u);
-  EXPECT_EQ(v.variants[v.reference].name,
-            "no_friction");  // ordered by name: full, no_friction, simplified
+  // A json object has no order: without /factors/order, by name (full, no_friction, simplified).
+  EXPECT_EQ(v.variants[v.reference].name, "no_friction");
   EXPECT_EQ(v.variants[0].name, "full");
   EXPECT_TRUE(v.variants[0].factors.wind);
   EXPECT_EQ(variant_name(v.variants[0].factors), "gyro+centripetal+drag+wind");
+}
+
+// /factors/order (which load_study writes from the file's text) gives the variant ids.
+TEST(Variants, ExplicitVariantsFollowTheirOrder) {
+  const json variants = {{"simplified", json::object()},
+                         {"no_friction", {{"gyro", true}, {"centripetal", true}}},
+                         {"full", {{"gyro", true}, {"drag", true}}}};
+  const auto v = ok(json{{"variants", variants}, {"order", {"simplified", "no_friction", "full"}}});
+  ASSERT_EQ(v.variants.size(), 3u);
+  EXPECT_EQ(v.variants[0].name, "simplified");
+  EXPECT_EQ(v.variants[1].name, "no_friction");
+  EXPECT_TRUE(v.variants[1].factors.centripetal);
+  EXPECT_EQ(v.variants[2].name, "full");
+  EXPECT_EQ(v.reference, 0u);  // the all-off variant, wherever it is
+  for (const json& wrong : {json{"simplified", "full"}, json{"simplified", "full", "full"},
+                            json{"simplified", "full", "nofriction"}, json("full"),
+                            json{"simplified", "no_friction", "full", "full"}}) {
+    const auto i = bad(json{{"variants", variants}, {"order", wrong}});
+    ASSERT_EQ(i.size(), 1u) << wrong.dump() << config::format_issues(i);
+    EXPECT_EQ(i[0].pointer, "/factors/order");
+  }
+  const auto i = bad(json{{"one_at_a_time", {"gyro"}}, {"order", {"simplified", "gyro"}}});
+  ASSERT_EQ(i.size(), 1u) << config::format_issues(i);
+  EXPECT_EQ(i[0].pointer, "/factors/order");
 }
 
 TEST(Variants, ErrorsNameThePointer) {
