@@ -51,6 +51,13 @@ void print_plan(const study::Study& s, std::ostream& out) {
   if (s.outputs.metrics.empty()) out << "all";
   for (std::size_t i = 0; i < s.outputs.metrics.size(); ++i)
     out << (i ? ", " : "") << s.outputs.metrics[i];
+  // The base's windows (docs/metrics.md, "Windows"); a parameter may vary them per sample.
+  const auto& w = s.base.metrics;
+  const double hover_end = s.base.scenario.maneuver_start;
+  out << "\nmetric windows: integrals from " << w.window_start << " s; hover metrics over ["
+      << std::max(w.window_start, w.hover_window_start) << ", " << hover_end
+      << ") s; rms_velocity_error from "
+      << std::max(w.window_start, s.base.scenario.maneuver_start + w.maneuver_skip) << " s";
   out << "\nrun time limit: " << s.outputs.run_time_limit_s << " s per run\n";
 }
 
