@@ -7,3 +7,7 @@ set_target_properties(quadmc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT
 add_executable(quadmc_bench_writer bench_writer.cpp)
 target_link_libraries(quadmc_bench_writer PRIVATE quadmc::engine quadmc_options)
 set_target_properties(quadmc_bench_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# run_batch's cost per block beyond the flights (an MPI worker's turnaround): docs/cluster.md.
+add_executable(quadmc_bench_batch bench_batch.cpp)
+target_link_libraries(quadmc_bench_batch PRIVATE quadmc::engine quadmc_options)
+set_target_properties(quadmc_bench_batch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

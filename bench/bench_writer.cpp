@@ -1,8 +1,8 @@
 // quadmc_bench_writer: the writer's ceiling -- how many rows (runs) per second the partial file
 // takes from the runner's sink (io::PartialFile::write, the one writer of a run, and under MPI the
-// coordinator's only serial work besides unpacking), with kept trajectories off or on for every
-// sample. The rows are one real sample of the study flown once and copied to every sample index,
-// so flying costs nothing here. Not a test: numbers go to docs/cluster.md.
+// coordinator's only serial work besides unpacking, also timed), with kept trajectories off or on
+// for every sample. The rows are one real sample of the study flown once and copied to every sample
+// index, so flying costs nothing here. Not a test: numbers go to docs/cluster.md.
 //
 //   quadmc_bench_writer STUDY.json [--samples N] [--batch B] [--dir DIR]
 //                       [--trajectories | --workers-write-trajectories]
@@ -79,7 +79,9 @@ int main(int argc, char** argv) {
 
   const auto t_fly = Clock::now();
   const auto fly = runner::sample_function(s, nullptr);
-  const io::SampleRows one = *fly(0);
+  io::SampleRows one = *fly(0);
+  std::vector<io::Trajectory> one_trajectories = std::move(one.trajectories);
+  one.trajectories.clear();
   const double fly_s = std::chrono::duration<double>(Clock::now() - t_fly).count();
 
   fs::create_directories(dir);
@@ -98,7 +100,10 @@ int main(int argc, char** argv) {
     for (std::uint64_t k = k0; k < std::min(samples, k0 + batch); ++k) {
       rows.push_back(one);
       rows.back().sample = k;
-      if (!trajectories) rows.back().trajectories.clear();
+      if (trajectories) rows.back().trajectories = one_trajectories;
+      // The checksum is the flying thread's (runner::sample_function), computed once per sample
+      // wherever it is flown: here, off the writer's clock, as for the rank that flew it.
+      rows.back().checksum = io::sample_checksum(rows.back());
     }
     double side_wall_s = 0;
     if (workers_write) {  // what the workers do in parallel, off rank 0's clock
@@ -111,10 +116,10 @@ int main(int argc, char** argv) {
     }
     side_s += side_wall_s;
 #ifdef QUADMC_WITH_MPI
+    const auto bytes = mpi::pack(rows);  // on the worker that flew them: off rank 0's clock
+    wire_bytes += bytes.size();
     const auto t0 = Clock::now();
     const double c0 = cpu_seconds();
-    const auto bytes = mpi::pack(rows);
-    wire_bytes += bytes.size();
     rows = mpi::unpack(bytes);
     wire_s += std::chrono::duration<double>(Clock::now() - t0).count();
     wire_cpu_s += cpu_seconds() - c0;
@@ -144,9 +149,9 @@ int main(int argc, char** argv) {
   std::printf("write: %.3f s = %.0f rows/s (%.0f samples/s); per CPU second %.0f rows/s\n", write_s,
               rows / write_s, samples / write_s, rows / write_cpu_s);
   if (wire_s > 0)
-    std::printf("pack+unpack: %.3f s = %.0f rows/s, %.1f kB per sample; per CPU second %.0f\n",
-                wire_s, rows / wire_s, wire_bytes / 1e3 / samples, rows / wire_cpu_s);
-  std::printf("writer total (write + wire): %.0f rows/s; per CPU second %.0f rows/s\n",
+    std::printf("unpack: %.3f s = %.0f rows/s, %.1f kB per sample; per CPU second %.0f\n", wire_s,
+                rows / wire_s, wire_bytes / 1e3 / samples, rows / wire_cpu_s);
+  std::printf("writer total (write + unpack): %.0f rows/s; per CPU second %.0f rows/s\n",
               rows / (write_s + wire_s), rows / (write_cpu_s + wire_cpu_s));
   if (workers_write)
     std::printf("side files (the workers' share, 1 rank): %.3f s = %.0f rows/s\n", side_s,

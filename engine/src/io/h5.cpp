@@ -152,8 +152,12 @@ Handle open_file(const std::filesystem::path& p, bool writable) {
   return Handle(id, H5Fclose, "file " + p.string());
 }
 
-void flush(hid_t file) {
+void flush_to_os(hid_t file) {
   check(H5Fflush(file, H5F_SCOPE_LOCAL), "flush");
+}
+
+void flush(hid_t file) {
+  flush_to_os(file);
   void* handle = nullptr;
   check(H5Fget_vfd_handle(file, H5P_DEFAULT, &handle), "file descriptor");
   if (fsync(*static_cast<int*>(handle)) != 0)

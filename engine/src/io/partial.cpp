@@ -94,7 +94,9 @@ PartialFile PartialFile::create(const fs::path& partial, const Results& skeleton
   }
   fs::create_directories(side_dir(partial));
   fsync_dir(partial.parent_path().empty() ? fs::path(".") : partial.parent_path());
-  return open(partial, &r);
+  PartialFile pf = open(partial, &r);
+  pf.blank_messages_.assign(r.sample_count, true);  // just created: every message is the fill
+  return pf;
 }
 
 PartialFile PartialFile::open(const fs::path& partial, const Results* expected) {
@@ -140,31 +142,44 @@ PartialFile PartialFile::open(const fs::path& partial, const Results* expected) 
   return pf;
 }
 
+PartialFile::PartialFile(fs::path p, Results r, h5::Handle f)
+    : path_(std::move(p)),
+      r_(std::move(r)),
+      file_(std::move(f)),
+      blank_messages_(r_.sample_count, false) {
+  h5::Handle runs = h5::open_group(file_, "runs");
+  sets_.status = h5::open_dataset(runs, "status");
+  sets_.wall_time_s = h5::open_dataset(runs, "wall_time_s");
+  sets_.message = h5::open_dataset(runs, "message");
+  sets_.done = h5::open_dataset(runs, "done");
+  sets_.checksum = h5::open_dataset(runs, "checksum");
+  sets_.message_type = h5::string_type(kMessageLength);
+  h5::Handle mgroup = h5::open_group(file_, "metrics");
+  for (const auto& spec : r_.metric_specs)
+    sets_.metrics.push_back(h5::open_dataset(mgroup, spec.name));
+}
+
 void PartialFile::write(std::span<const SampleRows> batch) {
   if (!file_.valid()) throw std::logic_error("partial file is closed");
+  if (batch.empty()) {  // the previous batch's done flags onto the disk
+    if (unsynced_) h5::flush(file_);
+    unsynced_ = false;
+    return;
+  }
   const std::uint64_t V = r_.variants.size();
-  h5::Handle runs = h5::open_group(file_, "runs");
-  h5::Handle status = h5::open_dataset(runs, "status");
-  h5::Handle wall = h5::open_dataset(runs, "wall_time_s");
-  h5::Handle message = h5::open_dataset(runs, "message");
-  h5::Handle done = h5::open_dataset(runs, "done");
-  h5::Handle checksum = h5::open_dataset(runs, "checksum");
-  h5::Handle mgroup = h5::open_group(file_, "metrics");
-  std::vector<h5::Handle> mdsets;
-  for (const auto& spec : r_.metric_specs) mdsets.push_back(h5::open_dataset(mgroup, spec.name));
-  h5::Handle stype = h5::string_type(kMessageLength);
+  const std::size_t M = sets_.metrics.size();
 
   // 1. Rows, their checksum (and kept trajectories as whole side files renamed into place). Each
   //    run of consecutive samples (the runner's and the MPI ranks' blocks are consecutive) is one
   //    hyperslab write per dataset: the per-call cost, not the bytes, bounds the writer
   //    (docs/cluster.md). Stable order: a sample given twice keeps its last rows.
   std::vector<const SampleRows*> order;
+  order.reserve(batch.size());
   for (const auto& s : batch) {
     if (s.sample >= r_.sample_count || s.runs.size() != V)
       throw std::invalid_argument("sample rows out of range");
     for (const auto& run : s.runs)
-      if (run.metrics.size() != r_.metric_specs.size())
-        throw std::invalid_argument("metric count of a run");
+      if (run.metrics.size() != M) throw std::invalid_argument("metric count of a run");
     order.push_back(&s);
   }
   std::stable_sort(order.begin(), order.end(),
@@ -177,44 +192,70 @@ void PartialFile::write(std::span<const SampleRows> batch) {
       const std::uint64_t k = first + v;
       r_.status[k] = run.status;
       r_.wall_time_s[k] = run.wall_time_s;
-      r_.message[k] = run.message.substr(0, kMessageLength);
-      for (std::size_t m = 0; m < mdsets.size(); ++m) r_.metrics[m][k] = run.metrics[m];
+      r_.message[k].assign(run.message, 0, kMessageLength);
+      for (std::size_t m = 0; m < M; ++m) r_.metrics[m][k] = run.metrics[m];
     }
-    r_.checksum[s->sample] = sample_checksum(r_, s->sample);
+    // Hashed where it was flown (SampleRows::checksum), else here.
+    r_.checksum[s->sample] = s->checksum ? s->checksum : sample_checksum(r_, s->sample);
     if (!ranges.empty() && ranges.back().first + ranges.back().second == s->sample)
       ++ranges.back().second;
     else
       ranges.emplace_back(s->sample, 1);
   }
+  std::vector<char> msg;
   for (const auto& [sample, count] : ranges) {
     const std::uint64_t first = sample * V, n = count * V;
-    std::vector<char> msg(n * kMessageLength, '\0');
-    for (std::uint64_t i = 0; i < n; ++i)
-      std::memcpy(msg.data() + i * kMessageLength, r_.message[first + i].data(),
-                  r_.message[first + i].size());
-    h5::write_rows(status, H5T_NATIVE_INT32, first, n, 1, r_.status.data() + first);
-    h5::write_rows(wall, H5T_NATIVE_DOUBLE, first, n, 1, r_.wall_time_s.data() + first);
-    h5::write_rows(message, stype, first, n, 1, msg.data());
-    for (std::size_t m = 0; m < mdsets.size(); ++m)
-      h5::write_rows(mdsets[m], H5T_NATIVE_DOUBLE, first, n, 1, r_.metrics[m].data() + first);
-    h5::write_rows(checksum, H5T_NATIVE_UINT64, sample, count, 1, r_.checksum.data() + sample);
+    h5::write_rows(sets_.status, H5T_NATIVE_INT32, first, n, 1, r_.status.data() + first);
+    h5::write_rows(sets_.wall_time_s, H5T_NATIVE_DOUBLE, first, n, 1,
+                   r_.wall_time_s.data() + first);
+    // Messages are 256 of a row's ~430 bytes and empty for every run that flew well: rows whose
+    // messages are all empty and are known to be all NUL on disk (the fill) are not rewritten.
+    bool write_messages = false;
+    for (std::uint64_t k = sample; k < sample + count && !write_messages; ++k)
+      write_messages = !blank_messages_[k];
+    for (std::uint64_t i = first; i < first + n && !write_messages; ++i)
+      write_messages = !r_.message[i].empty();
+    if (write_messages) {
+      msg.assign(n * kMessageLength, '\0');
+      for (std::uint64_t i = 0; i < n; ++i)
+        std::memcpy(msg.data() + i * kMessageLength, r_.message[first + i].data(),
+                    r_.message[first + i].size());
+      h5::write_rows(sets_.message, sets_.message_type, first, n, 1, msg.data());
+      for (std::uint64_t k = sample; k < sample + count; ++k) {
+        bool blank = true;
+        for (std::uint64_t i = k * V; i < (k + 1) * V; ++i) blank = blank && r_.message[i].empty();
+        blank_messages_[k] = blank;
+      }
+    }
+    for (std::size_t m = 0; m < M; ++m)
+      h5::write_rows(sets_.metrics[m], H5T_NATIVE_DOUBLE, first, n, 1,
+                     r_.metrics[m].data() + first);
+    h5::write_rows(sets_.checksum, H5T_NATIVE_UINT64, sample, count, 1,
+                   r_.checksum.data() + sample);
   }
   for (const SampleRows* s : order)
     if (!s->trajectories.empty()) write_side_file(path_, s->sample, s->trajectories);
-  h5::flush(file_);
+  h5::flush(file_);  // fsynced: these rows, and the previous batch's done flags
+  unsynced_ = false;
   fault_point("rows of a batch flushed");
-  // 2. Only then the done flags: a flag set on disk always has its rows before it.
+  // 2. Only then the done flags: a flag set on disk always has its rows before it. Handed to the
+  //    operating system now (a killed process loses nothing written), fsynced with the next batch
+  //    or the next empty write (the batch loops give one within --flush-every's seconds).
   for (const auto& [sample, count] : ranges) {
     const std::uint64_t first = sample * V, n = count * V;
     const std::vector<std::uint8_t> ones(n, 1);
-    h5::write_rows(done, H5T_NATIVE_UINT8, first, n, 1, ones.data());
+    h5::write_rows(sets_.done, H5T_NATIVE_UINT8, first, n, 1, ones.data());
     std::fill_n(r_.done.begin() + static_cast<std::ptrdiff_t>(first), n, 1);
   }
-  h5::flush(file_);
+  h5::flush_to_os(file_);
+  unsynced_ = true;
   fault_point("done flags of a batch flushed");
 }
 
 void PartialFile::close() {
+  if (file_.valid() && unsynced_) h5::flush(file_);
+  unsynced_ = false;
+  sets_ = Datasets{};
   file_.close(path_.string());
 }
 

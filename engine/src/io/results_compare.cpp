@@ -1,5 +1,6 @@
 // Comparing results: bit-for-bit differences (resume, merge, the tests), what the study
 // determines (checked on resume and finalize), and the per-sample checksums of the rest.
+#include <algorithm>
 #include <cstring>
 
 #include "layout.hpp"
@@ -65,22 +66,53 @@ std::vector<std::string> recomputable_differences(const Results& a, const Result
   return d;
 }
 
+namespace {
+
+// The bytes /runs/checksum hashes (schemas/results.md), appended one run at a time.
+class ChecksumBytes {
+ public:
+  ChecksumBytes(std::uint64_t sample, std::size_t runs, std::size_t metrics) {
+    bytes_.reserve(sizeof sample + runs * (12 + kMessageLength + 8 * metrics));
+    put(&sample, sizeof sample);
+  }
+  void run(std::int32_t status, double wall_time_s, const std::string& message) {
+    put(&status, sizeof status);
+    put(&wall_time_s, sizeof wall_time_s);
+    const std::size_t n = std::min(message.size(), kMessageLength);  // stored cut at 256 bytes
+    bytes_.append(message, 0, n);
+    bytes_.append(kMessageLength - n, '\0');
+  }
+  void metric(double v) { put(&v, sizeof v); }
+  std::uint64_t sum() const {
+    const std::string hex = sha256_hex(bytes_);
+    const std::uint64_t s = std::stoull(hex.substr(0, 16), nullptr, 16);
+    return s ? s : 1;
+  }
+
+ private:
+  void put(const void* p, std::size_t n) { bytes_.append(static_cast<const char*>(p), n); }
+  std::string bytes_;
+};
+
+}  // namespace
+
 std::uint64_t sample_checksum(const Results& r, std::uint64_t sample) {
   const std::uint64_t V = r.variants.size();
-  std::string bytes;
-  auto put = [&](const void* p, std::size_t n) { bytes.append(static_cast<const char*>(p), n); };
-  put(&sample, sizeof sample);
+  ChecksumBytes b(sample, V, r.metrics.size());
   for (std::uint64_t k = sample * V; k < (sample + 1) * V; ++k) {
-    put(&r.status.at(k), sizeof(std::int32_t));
-    put(&r.wall_time_s.at(k), sizeof(double));
-    std::string msg = r.message.at(k).substr(0, kMessageLength);
-    msg.resize(kMessageLength, '\0');
-    bytes += msg;
-    for (const auto& col : r.metrics) put(&col.at(k), sizeof(double));
+    b.run(r.status.at(k), r.wall_time_s.at(k), r.message.at(k));
+    for (const auto& col : r.metrics) b.metric(col.at(k));
   }
-  const std::string hex = sha256_hex(bytes);
-  std::uint64_t sum = std::stoull(hex.substr(0, 16), nullptr, 16);
-  return sum ? sum : 1;
+  return b.sum();
+}
+
+std::uint64_t sample_checksum(const SampleRows& s) {
+  ChecksumBytes b(s.sample, s.runs.size(), s.runs.empty() ? 0 : s.runs.front().metrics.size());
+  for (const auto& run : s.runs) {
+    b.run(run.status, run.wall_time_s, run.message);
+    for (const double v : run.metrics) b.metric(v);
+  }
+  return b.sum();
 }
 
 std::vector<std::uint64_t> damaged_samples(const Results& r) {

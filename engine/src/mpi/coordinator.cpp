@@ -145,13 +145,26 @@ runner::BatchSummary Coordinator::run(std::span<const std::uint64_t> samples,
     local_done = true;
   });
 
+  // Group commit: every message waiting is taken (and answered) before one write of all it
+  // brought, so when the writer falls behind its batches grow instead of its backlog, and the
+  // fixed cost of a write (HDF5 calls per dataset, an fsync) is paid once per batch, not once
+  // per --flush-every samples (docs/cluster.md, the writer's ceiling).
+  using Clock = std::chrono::steady_clock;
   std::vector<io::SampleRows> buffer;
-  auto last_flush = std::chrono::steady_clock::now();
+  auto last_flush = Clock::now();
+  bool unsynced = false;  // the sink took rows since its last empty (sync) call
+  const auto flush_period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(std::min(options.flush_seconds, 1e6)));
   auto flush = [&] {
-    if (buffer.empty()) return;
-    sink(buffer);
-    buffer.clear();
-    last_flush = std::chrono::steady_clock::now();
+    if (buffer.empty()) {
+      if (unsynced) sink(buffer);  // an empty batch: what was written goes onto the disk
+      unsynced = false;
+    } else {
+      sink(buffer);
+      buffer.clear();
+      unsynced = true;
+    }
+    last_flush = Clock::now();
   };
   auto take = [&](std::vector<io::SampleRows>& rows) {
     for (auto& r : rows) {
@@ -161,7 +174,6 @@ runner::BatchSummary Coordinator::run(std::span<const std::uint64_t> samples,
         if (run.status != 0) ++summary.runs_failed;
       }
       buffer.push_back(std::move(r));
-      if (buffer.size() >= options.flush_samples) flush();
     }
   };
   try {
@@ -169,11 +181,13 @@ runner::BatchSummary Coordinator::run(std::span<const std::uint64_t> samples,
       const bool local_finished = local_done.load();
       bool busy = false;
       Message m;
+      // Bounded by time, so that a writer that cannot keep up still writes every flush period.
       while (active_ > 0 && receive(m, false)) {
         std::vector<io::SampleRows> got;
         handle(m, got);
         take(got);
         busy = true;
+        if (Clock::now() - last_flush >= flush_period) break;
       }
       std::vector<io::SampleRows> mine;
       {
@@ -182,9 +196,8 @@ runner::BatchSummary Coordinator::run(std::span<const std::uint64_t> samples,
       }
       busy = busy || !mine.empty();
       take(mine);
-      const double since =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
-      if (since >= options.flush_seconds) flush();
+      if (buffer.size() >= options.flush_samples || Clock::now() - last_flush >= flush_period)
+        flush();
       if (progress) progress->update(summary.runs_done, summary.runs_failed);
       if (local_finished && active_ == 0) break;  // nothing can arrive any more
       if (!busy) std::this_thread::sleep_for(std::chrono::milliseconds(1));

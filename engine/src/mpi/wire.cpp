@@ -94,6 +94,7 @@ std::vector<std::byte> pack(std::span<const io::SampleRows> samples) {
   w.put<std::uint64_t>(samples.size());
   for (const auto& s : samples) {
     w.put<std::uint64_t>(s.sample);
+    w.put<std::uint64_t>(s.checksum);
     w.put<std::uint64_t>(s.runs.size());
     for (const auto& r : s.runs) {
       w.put<std::int32_t>(r.status);
@@ -123,6 +124,7 @@ std::vector<io::SampleRows> unpack(std::span<const std::byte> bytes) {
   std::vector<io::SampleRows> out(r.count(8));
   for (auto& s : out) {
     s.sample = r.get<std::uint64_t>();
+    s.checksum = r.get<std::uint64_t>();
     s.runs.resize(r.count(8));
     for (auto& run : s.runs) {
       run.status = r.get<std::int32_t>();

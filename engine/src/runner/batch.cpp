@@ -5,12 +5,20 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <thread>
 
 namespace quadmc::runner {
+namespace {
+
+// How often the writing thread wakes to redraw progress while no sample finishes.
+constexpr std::chrono::milliseconds kProgressTick{200};
+
+}  // namespace
 
 int resolve_threads(int threads) {
   return threads > 0 ? threads : tbb::info::default_concurrency();
@@ -18,6 +26,7 @@ int resolve_threads(int threads) {
 
 BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunction& fly,
                        const Sink& sink, const BatchOptions& options, Progress* progress) {
+  using Clock = std::chrono::steady_clock;
   BatchSummary summary;
   tbb::concurrent_queue<io::SampleRows> finished;
   std::atomic<bool> workers_done{false};
@@ -25,6 +34,14 @@ BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunct
   std::atomic<bool> any_interrupted{false};
   std::exception_ptr error;
   std::mutex error_mutex;
+  // Wakes the writing thread when a sample finishes or the workers end (no polling: a block's
+  // last sample is written, and run_batch returns, as soon as it is flown).
+  std::mutex wake_mutex;
+  std::condition_variable wake;
+  auto notify = [&] {
+    std::lock_guard lock(wake_mutex);
+    wake.notify_one();
+  };
   auto stop_requested = [&] {
     return failed_hard.load() || (options.interrupt && options.interrupt->load());
   };
@@ -44,10 +61,12 @@ BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunct
                 }
                 try {
                   auto rows = fly(samples[i]);
-                  if (rows)
+                  if (rows) {
                     finished.push(std::move(*rows));
-                  else
+                    notify();
+                  } else {
                     any_interrupted = true;
+                  }
                 } catch (...) {
                   std::lock_guard lock(error_mutex);
                   if (!error) error = std::current_exception();
@@ -62,23 +81,31 @@ BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunct
       if (!error) error = std::current_exception();
     }
     workers_done = true;
+    notify();
   });
 
   std::vector<io::SampleRows> buffer;
-  auto last_flush = std::chrono::steady_clock::now();
+  auto last_flush = Clock::now();
+  bool unsynced = false;  // the sink took rows since its last empty (sync) call
   auto flush = [&] {
-    if (buffer.empty()) return;
-    sink(buffer);
-    buffer.clear();
-    last_flush = std::chrono::steady_clock::now();
+    if (buffer.empty()) {
+      if (unsynced) sink(buffer);  // an empty batch: what was written goes onto the disk
+      unsynced = false;
+    } else {
+      sink(buffer);
+      buffer.clear();
+      unsynced = true;
+    }
+    last_flush = Clock::now();
   };
+  // The longest the writing thread sleeps: the next time-based flush, and a progress refresh.
+  const auto flush_period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(std::min(options.flush_seconds, 1e6)));
   try {
     for (;;) {
       const bool done_before_drain = workers_done.load();
       io::SampleRows rows;
-      bool got = false;
       while (finished.try_pop(rows)) {
-        got = true;
         ++summary.samples_done;
         for (const auto& r : rows.runs) {
           ++summary.runs_done;
@@ -87,12 +114,12 @@ BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunct
         buffer.push_back(std::move(rows));
         if (buffer.size() >= options.flush_samples) flush();
       }
-      const double since =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - last_flush).count();
-      if (since >= options.flush_seconds) flush();
+      if (Clock::now() - last_flush >= flush_period) flush();
       if (progress) progress->update(summary.runs_done, summary.runs_failed);
       if (done_before_drain) break;  // nothing can arrive after the workers finished
-      if (!got) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::unique_lock lock(wake_mutex);
+      wake.wait_until(lock, std::min(last_flush + flush_period, Clock::now() + kProgressTick),
+                      [&] { return !finished.empty() || workers_done.load(); });
     }
     flush();
   } catch (...) {

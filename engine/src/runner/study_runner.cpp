@@ -83,12 +83,15 @@ SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* i
     so.run_time_limit_s = s.outputs.run_time_limit_s;
     so.interrupt = interrupt;
     auto rows = fly_sample(s, k, so, scratch->local());
-    if (rows)
+    if (rows) {
       for (auto& run : rows->runs) {
         std::vector<double> sel;
         for (const auto m : metric_idx) sel.push_back(run.metrics[m]);
         run.metrics = std::move(sel);
       }
+      // Hashed here, on the flying thread (or rank), not by the one writer (docs/cluster.md).
+      rows->checksum = io::sample_checksum(*rows);
+    }
     return rows;
   };
 }

@@ -18,6 +18,7 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 std::vector<io::SampleRows> example() {
   io::SampleRows a;
   a.sample = 41;
+  a.checksum = 0x8000000000000001ull;
   a.runs.push_back({0, 0.125, "", {1.0, -0.0, std::numeric_limits<double>::quiet_NaN()}});
   a.runs.push_back({2, 3.5, "tilt: rotor axis . Yg = -0.1", {std::nextafter(1.0, 2.0), 1e-310}});
   io::Trajectory t;
@@ -38,6 +39,7 @@ TEST(Wire, RoundTripKeepsEveryBit) {
   ASSERT_EQ(out.size(), in.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
     EXPECT_EQ(out[i].sample, in[i].sample);
+    EXPECT_EQ(out[i].checksum, in[i].checksum);
     ASSERT_EQ(out[i].runs.size(), in[i].runs.size());
     for (std::size_t r = 0; r < in[i].runs.size(); ++r) {
       EXPECT_EQ(out[i].runs[r].status, in[i].runs[r].status);

@@ -59,6 +59,9 @@ Handle create_file(const std::filesystem::path& p);
 Handle open_file(const std::filesystem::path& p, bool writable);
 // H5Fflush, then fsync of the file's descriptor: on disk, not just in the page cache.
 void flush(hid_t file);
+// H5Fflush only: handed to the operating system (it survives the process being killed, not a
+// power loss until the next flush()).
+void flush_to_os(hid_t file);
 
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);

@@ -97,7 +97,14 @@ struct SampleRows {
   std::uint64_t sample = 0;
   std::vector<RunRow> runs;              // one per variant, in variant order
   std::vector<Trajectory> trajectories;  // empty unless the sample's trajectories are kept
+  // sample_checksum(*this) computed where the sample was flown (runner::sample_function, on the
+  // flying thread or MPI rank), so the one writer does not hash every row; 0: not computed (the
+  // writer computes it). A wrong one is found when the file is finalized or resumed.
+  std::uint64_t checksum = 0;
 };
+// The /runs/checksum of these rows, equal to sample_checksum(r, s.sample) once they are written
+// to `r` (metrics in metric_specs order, messages cut at kMessageLength as stored).
+std::uint64_t sample_checksum(const SampleRows& s);
 
 // Where kept trajectories come from when a file is written: `group` in `file` holds sample_<K>
 // groups (a partial file's side files: "/"; a results file: "/trajectories").
@@ -138,8 +145,11 @@ std::vector<std::string> recomputable_differences(const Results& stored, const R
 // NAME.h5.partial while a study runs: the final layout but contiguous, allocated and filled at
 // creation (crash-safe: later writes touch raw data only), with kept trajectories in a side
 // directory NAME.h5.partial.d/ of whole files renamed into place. A batch is written data first,
-// flushed and fsynced, then its /runs/done flags, flushed and fsynced: a done flag is never set
-// before its rows and their checksum.
+// flushed and fsynced, then its /runs/done flags, flushed to the operating system: a done flag is
+// never set before its rows and their checksum, and everything write() took survives the process
+// being killed. The flags reach the disk with the next write's fsync, an empty write(), or
+// close(): one fsync per batch, and the runner's batch loops give an empty write within
+// --flush-every's seconds of the last one (a power loss loses at most that).
 class PartialFile {
  public:
   // Creates `partial` (via a temporary file renamed into place) from a skeleton with rows
@@ -154,6 +164,8 @@ class PartialFile {
   const Results& contents() const { return r_; }
   const std::vector<std::string>& repaired() const { return repaired_; }
   const std::vector<std::uint64_t>& refly() const { return refly_; }
+  // Writes a batch (any samples, any order; runs of consecutive samples are one HDF5 write per
+  // dataset). An empty batch fsyncs the done flags of the previous one, if not yet on disk.
   void write(std::span<const SampleRows> batch);
   // Writes the final file `out` (write_results_durably) from what is on disk (its checksums
   // verified) and, for what the study determines, from the skeleton; then removes the partial
@@ -171,11 +183,21 @@ class PartialFile {
                                          std::uint64_t sample);
 
  private:
-  PartialFile(std::filesystem::path p, Results r, h5::Handle f)
-      : path_(std::move(p)), r_(std::move(r)), file_(std::move(f)) {}
+  // The datasets write() fills, opened once for the file's lifetime, not once per batch.
+  struct Datasets {
+    h5::Handle status, wall_time_s, message, done, checksum, message_type;
+    std::vector<h5::Handle> metrics;  // in metric_specs order
+  };
+  PartialFile(std::filesystem::path p, Results r, h5::Handle f);
   std::filesystem::path path_;
   Results r_;
   h5::Handle file_;
+  Datasets sets_;          // after file_: closed before it (a file with open objects cannot close)
+  bool unsynced_ = false;  // done flags flushed to the operating system, not yet fsynced
+  // Per sample: its /runs/message rows are all NUL on disk (a created file's fill, or written
+  // empty since). False for every sample of a reopened file: a damaged or re-flown sample's old
+  // message is overwritten.
+  std::vector<bool> blank_messages_;
   std::vector<std::string> repaired_;
   std::vector<std::uint64_t> refly_;
 };
