@@ -1,8 +1,9 @@
 // quadmc_bench: flights/s and RK4 steps/s of the paper scenario (25 s, full model: gyro,
 // centripetal, drag, wind; BLDC motors; dt = 1 ms) end to end -- flight::fly with the runner's
 // metrics observer, as `quadmc run` flies each variant -- on 1 thread and on all threads, and the
-// ratio to a minimal hand-written loop of the same equations timed in the same run. Medians of
-// several repetitions. Not a test: numbers go to docs/performance.md.
+// ratio to a minimal hand-written loop of the same equations timed in the same run; and the
+// lockstep path (flight::fly_lockstep) on 1 thread at every instruction set the CPU runs. Medians
+// of several repetitions. Not a test: numbers go to docs/performance.md.
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -19,6 +20,7 @@
 
 #include "hand_loop.hpp"
 #include "quadmc/flight/flight.hpp"
+#include "quadmc/flight/lockstep.hpp"
 #include "quadmc/runner/metrics.hpp"
 
 using namespace quadmc;
@@ -82,6 +84,32 @@ Rate time_flights(const FlightConfig& cfg, const Factors& f, int flights, int th
   return {flights / s, total / s, total / cpu_total};
 }
 
+// `flights` flights in lockstep batches (flight::fly_lockstep at `level`) on 1 thread, each with
+// the runner's metrics observer.
+Rate time_lockstep(const FlightConfig& cfg, const Factors& f, int flights, flight::Simd level) {
+  std::vector<runner::MetricsAccumulator> metrics;
+  metrics.reserve(flights);
+  std::vector<flight::Observer*> obs(flights);
+  std::vector<flight::LockstepRun> runs(flights);
+  for (int i = 0; i < flights; ++i) {
+    metrics.emplace_back(cfg, nullptr);
+    obs[i] = &metrics.back();
+    runs[i] = {f, std::span<flight::Observer* const>(&obs[i], 1), {}};
+  }
+  const random::Stream turbulence(1, 0, random::Purpose::turbulence);
+  const double c0 = thread_cpu_seconds();
+  const auto t0 = Clock::now();
+  const auto out = flight::fly_lockstep(cfg, runs, &turbulence, level);
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu = thread_cpu_seconds() - c0;
+  long total = 0;
+  for (int i = 0; i < flights; ++i) {
+    (void)metrics[i].finish(out[i], out[i].status);
+    total += out[i].steps;
+  }
+  return {flights / s, total / s, total / cpu};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,6 +153,25 @@ int main(int argc, char** argv) {
     return Rate{median(f), median(s), median(c)};
   };
   const Rate one = measure(1, std::max(1, flights / threads));
+  // The lockstep path on 1 thread at every instruction set this CPU runs, in batches of its width
+  // (at least one full batch).
+  struct Lockstep {
+    flight::Simd level;
+    Rate rate;
+  };
+  std::vector<Lockstep> lockstep;
+  for (const flight::Simd level : {flight::Simd::sse2, flight::Simd::avx2, flight::Simd::avx512}) {
+    if (!flight::simd_supported(level)) continue;
+    const int n = std::max(flight::simd_lanes(level), std::max(1, flights / threads));
+    std::vector<double> f, st, c;
+    for (int r = 0; r < reps; ++r) {
+      const Rate x = time_lockstep(cfg, full, n, level);
+      f.push_back(x.flights_per_s);
+      st.push_back(x.steps_per_s);
+      c.push_back(x.steps_per_cpu_s);
+    }
+    lockstep.push_back({level, {median(f), median(st), median(c)}});
+  }
   const Rate all = measure(threads, flights);
   const Rate bare = measure(1, std::max(1, flights / threads), Observe::none);
   const Rate null_obs = measure(1, std::max(1, flights / threads), Observe::null_observer);
@@ -135,6 +182,12 @@ int main(int argc, char** argv) {
       "engine, 1 thread:              %12.0f RK4 steps/s  %8.2f flights/s  ratio to hand "
       "loop %.2f\n",
       one.steps_per_s, one.flights_per_s, one.steps_per_s / hand_rate);
+  for (const Lockstep& l : lockstep)
+    std::printf(
+        "lockstep %-6s x%d, 1 thread:  %12.0f RK4 steps/s  %8.2f flights/s  ratio to hand "
+        "loop %.2f, to the scalar engine %.2f\n",
+        flight::simd_name(l.level), flight::simd_lanes(l.level), l.rate.steps_per_s,
+        l.rate.flights_per_s, l.rate.steps_per_s / hand_rate, l.rate.steps_per_s / one.steps_per_s);
   std::printf(
       "engine, %d threads:             %12.0f RK4 steps/s  %8.2f flights/s  parallel "
       "efficiency %.1f %%\n",

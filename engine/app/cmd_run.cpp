@@ -4,6 +4,8 @@
 
 #include <thread>
 
+#include "quadmc/flight/lockstep.hpp"
+
 #include "commands.hpp"
 #include "estimate.hpp"
 #include "quadmc/runner/study_runner.hpp"
@@ -24,7 +26,7 @@ extern "C" void on_interrupt(int sig) {
 }
 
 struct RunArgs {
-  std::string study, output, shard = "0/1", progress = "auto";
+  std::string study, output, shard = "0/1", progress = "auto", simd;
   int threads = 0;
   bool resume = false, force = false, allow_large = false;
   std::size_t flush_every = 64;
@@ -54,6 +56,13 @@ int run(const RunArgs& a, const std::string& command_line) {
         std::cerr << "quadmc run: " << a.study << ": " << m << "\n";
       return kExitBadInput;
     }
+  }
+  try {
+    if (!a.simd.empty()) flight::set_simd_level(flight::parse_simd(a.simd));
+    (void)flight::simd_level();  // a bad QUADMC_SIMD is refused here, before anything flies
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "quadmc run: --simd: " << e.what() << "\n";
+    return kExitBadInput;
   }
   runner::RunOptions o;
   o.output = a.output;
@@ -125,6 +134,10 @@ another run holds the output: its pid and host are named), 130 interrupted by Ct
                   "Write finished samples to disk every N samples (and every 5 s)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--allow-large", args->allow_large, "Allow studies above the run-count limit");
+  cmd->add_option("--simd", args->simd,
+                  "Flight path: scalar (one run at a time) | sse2 | avx2 | avx512 (lockstep "
+                  "batches; default: QUADMC_SIMD, else the widest this CPU runs). Same results")
+      ->check(CLI::IsMember({"scalar", "sse2", "avx2", "avx512"}));
   cmd->callback([args, cmd] {
     std::string line = "quadmc run " + args->study + " -o " + args->output;
     if (args->shard != "0/1") line += " --shard " + args->shard;

@@ -16,6 +16,7 @@
 #include "quadmc/model/step.hpp"
 #include "quadmc/model/turbulence.hpp"
 #include "quadmc/model/wind.hpp"
+#include "sample.hpp"
 
 namespace quadmc::flight {
 namespace {
@@ -36,6 +37,15 @@ void require_step(const FlightConfig& cfg) {
   }
 }
 
+std::string failure_message(const Verdict& v, double t) {
+  return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
+         " s";
+}
+
+}  // namespace
+
+namespace detail {
+
 control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R) {
   control::Measurement m;
   m.position = model::position(x);
@@ -44,8 +54,6 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
   return m;
 }
 
-// Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
-// R is the rotation of x.
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u) {
   const FlightConfig& cfg = plant.cfg;
@@ -73,12 +81,7 @@ void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, doubl
   }
 }
 
-std::string failure_message(const Verdict& v, double t) {
-  return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
-         " s";
-}
-
-}  // namespace
+}  // namespace detail
 
 long control_ratio(const FlightConfig& cfg) {
   require_step(cfg);
@@ -121,7 +124,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
 
     StepSample sample;
     if (!observers.empty()) {
-      fill_sample(sample, plant, with_wind, t, x, R, u);
+      detail::fill_sample(sample, plant, with_wind, t, x, R, u);
       for (Observer* o : observers) o->on_start(sample);
     }
 
@@ -129,7 +132,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       t = static_cast<double>(n) * dt;
       if (n % ratio == 0) {
         const control::Update up =
-            control::update(gains, cs, measure(x, R), reference(cfg.scenario, t), t);
+            control::update(gains, cs, detail::measure(x, R), reference(cfg.scenario, t), t);
         cs = up.state;
         u.rotor_speed_cmd = up.rotor_speed_cmd;
         model::follow_command(cfg.motor, u.rotor_speed_cmd, x);
@@ -156,7 +159,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       }
 
       if (!observers.empty()) {
-        fill_sample(sample, plant, with_wind, t, x, R, u);
+        detail::fill_sample(sample, plant, with_wind, t, x, R, u);
         for (Observer* o : observers) o->on_step(sample);
       }
       if (verdict.status != Status::ok) {

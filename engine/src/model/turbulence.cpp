@@ -69,7 +69,17 @@ State step(const State& s, const Turbulence& p, double dt, double altitude, doub
 
 State step(const State& s, const Scales& sc, double dt, random::Stream& rng) {
   // Always draw the same number of normals, in the same order.
-  const double nu = rng.normal(), nv = rng.normal(), n1 = rng.normal(), n2 = rng.normal();
+  double normals[kNormalsPerStep];
+  draw_normals(rng, normals);
+  return step(s, sc, dt, normals);
+}
+
+void draw_normals(random::Stream& rng, double* normals) {
+  for (int i = 0; i < kNormalsPerStep; ++i) normals[i] = rng.normal();
+}
+
+State step(const State& s, const Scales& sc, double dt, const double* normals) {
+  const double nu = normals[0], nv = normals[1], n1 = normals[2], n2 = normals[3];
   State o;
   // First order: exact OU update; sqrt(1 - a^2) via expm1 for accuracy at dt << tau.
   const double au = std::exp(-dt / sc.tau_u), av = std::exp(-dt / sc.tau_v);

@@ -67,6 +67,8 @@ RerunReport rerun(const fs::path& results, const RerunOptions& o) {
   so.decimation = o.decimation;
   so.run_time_limit_s = s.outputs.run_time_limit_s;
   so.variants = wanted;
+  // The scalar path (flight::fly): a rerun also checks the lockstep kernel that wrote the file.
+  so.simd = flight::Simd::scalar;
   SampleScratch scratch;
   auto rows = fly_sample(s, k, so, scratch);
   if (!rows) throw std::runtime_error("rerun interrupted");

@@ -4,10 +4,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <exception>
 #include <limits>
 
 #include "quadmc/flight/flight.hpp"
+#include "quadmc/flight/lockstep.hpp"
 #include "quadmc/random/stream.hpp"
 
 namespace quadmc::runner {
@@ -18,6 +20,28 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct StopContext {
   std::chrono::steady_clock::time_point deadline;
   const std::atomic<bool>* interrupt;
+};
+
+// A run's clock: its wall-time deadline starts when the run does (on_start: its batch starts
+// flying), and its span is kept for wall_time_s.
+struct RunClock final : flight::Observer {
+  RunClock(double limit_s, const std::atomic<bool>* interrupt) : limit(limit_s) {
+    stop.interrupt = interrupt;
+    stop.deadline = std::chrono::steady_clock::time_point::max();
+    start = end = std::chrono::steady_clock::now();  // a run that never starts took no time
+  }
+  void on_start(const flight::StepSample&) override {
+    start = std::chrono::steady_clock::now();
+    stop.deadline = wall_deadline(start, limit);
+  }
+  void on_step(const flight::StepSample&) override {}
+  void on_finish(const flight::Outcome&) override { end = std::chrono::steady_clock::now(); }
+  bool reads_wind() const override { return false; }
+  double seconds() const { return std::chrono::duration<double>(end - start).count(); }
+
+  double limit;
+  StopContext stop{};
+  std::chrono::steady_clock::time_point start{}, end{};
 };
 
 bool should_stop(void* ctx) {
@@ -134,48 +158,55 @@ std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sa
   for (std::size_t v = 0; v < V; ++v)
     if (v != ref && wanted[v]) order.push_back(v);
 
-  flight::Status ref_status = flight::Status::error;
-  for (const std::size_t v : order) {
-    const Factors& factors = s.variants[v].factors;
-    random::Stream turbulence(s.seed, sample, random::Purpose::turbulence);
-    MetricsAccumulator metrics(cfg, v == ref ? nullptr : &scratch.reference);
-    ReferenceRecorder recorder(scratch.reference);
-    TrajectoryRecorder trajectory(options.decimation);
-    std::vector<flight::Observer*> observers{&metrics};
-    if (v == ref) observers.push_back(&recorder);
-    if (options.keep_trajectories) observers.push_back(&trajectory);
+  // Every run's observers and limits, then all flown together (flight::fly_lockstep: in lockstep
+  // batches, or one by one on the scalar path), the reference first in the first batch.
+  const std::size_t n = order.size();
+  std::deque<MetricsAccumulator> metrics;
+  std::deque<TrajectoryRecorder> trajectory;
+  std::vector<std::vector<flight::Observer*>> observers(n);
+  std::deque<RunClock> clocks;
+  std::vector<flight::LockstepRun> runs(n);
+  ReferenceRecorder recorder(scratch.reference);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t v = order[i];
+    metrics.emplace_back(cfg, v == ref ? nullptr : &scratch.reference);
+    trajectory.emplace_back(options.decimation);
+    clocks.emplace_back(options.run_time_limit_s, options.interrupt);
+    observers[i].push_back(&clocks.back());
+    observers[i].push_back(&metrics.back());
+    if (v == ref) observers[i].push_back(&recorder);
+    if (options.keep_trajectories) observers[i].push_back(&trajectory.back());
+    runs[i].factors = s.variants[v].factors;
+    runs[i].observers = observers[i];
+    runs[i].limits.should_stop = &should_stop;
+    runs[i].limits.stop_ctx = &clocks.back().stop;
+  }
+  const flight::Simd simd = options.simd ? *options.simd : flight::simd_level();
+  const random::Stream turbulence(s.seed, sample, random::Purpose::turbulence);
+  std::vector<flight::Outcome> outcomes = flight::fly_lockstep(cfg, runs, &turbulence, simd);
+  if (options.interrupt && options.interrupt->load()) return std::nullopt;
+  // Wall time: a batch's span shared equally by the runs flown in it.
+  const std::size_t lanes = static_cast<std::size_t>(flight::lockstep_lanes(cfg, simd));
 
-    const auto start = std::chrono::steady_clock::now();
-    StopContext stop{wall_deadline(start, options.run_time_limit_s), options.interrupt};
-    flight::Limits limits;
-    limits.should_stop = &should_stop;
-    limits.stop_ctx = &stop;
-    flight::Outcome outcome;
-    try {
-      outcome = flight::fly(cfg, factors, &turbulence, observers, limits);
-    } catch (const std::exception& e) {
-      outcome.status = flight::Status::error;
-      outcome.end_time = kNaN;
-      outcome.message = std::string("exception: ") + e.what();
-    }
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (options.interrupt && options.interrupt->load()) return std::nullopt;
+  const flight::Status ref_status = outcomes[0].status;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t v = order[i];
+    flight::Outcome& outcome = outcomes[i];
     if (outcome.status == flight::Status::timeout) {  // the runner's limit: say which
       char buf[128];
       std::snprintf(buf, sizeof buf, "wall-time limit of %g s passed at t = %g s",
                     options.run_time_limit_s, outcome.end_time);
       outcome.message = buf;
     }
-    if (v == ref) ref_status = outcome.status;
-    const MetricValues m = metrics.finish(outcome, ref_status);
+    const MetricValues m = metrics[i].finish(outcome, ref_status);
     auto& row = rows.runs[v];
     row.status = static_cast<std::int32_t>(outcome.status);
-    row.wall_time_s = wall;
+    const std::size_t batch_runs = std::min(lanes, n - i / lanes * lanes);
+    row.wall_time_s = clocks[i].seconds() / static_cast<double>(batch_runs);
     row.message = outcome.message;
     row.metrics.assign(m.begin(), m.end());
     if (options.keep_trajectories && wanted[v])
-      rows.trajectories.push_back(trajectory.take(s.variants[v].name, factors));
+      rows.trajectories.push_back(trajectory[i].take(s.variants[v].name, runs[i].factors));
   }
   return rows;
 }

@@ -46,6 +46,11 @@ State step(const State& s, const Turbulence& p, double dt, double altitude, doub
 // The same with the scales at hand (the flight loop works them out once per step for step()
 // and inertial()).
 State step(const State& s, const Scales& sc, double dt, random::Stream& rng);
+// The same with the step's kNormalsPerStep normals drawn already (draw_normals): runs flown in
+// lockstep on one stream (common random numbers) draw them once for all.
+State step(const State& s, const Scales& sc, double dt, const double* normals);
+// The next kNormalsPerStep normals of `rng`, in the order step() uses them.
+void draw_normals(random::Stream& rng, double* normals);
 
 // Turbulent velocity [u, v, w] along (longitudinal, lateral, vertical) [m/s].
 Eigen::Vector3d components(const State& s, const Turbulence& p, double altitude, double airspeed);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "quadmc/flight/lockstep.hpp"
 #include "quadmc/io/results.hpp"
 #include "quadmc/runner/metrics.hpp"
 #include "quadmc/study/study.hpp"
@@ -43,6 +44,9 @@ struct SampleOptions {
   const std::atomic<bool>* interrupt = nullptr;  // set: stop, and return std::nullopt
   std::vector<bool> variants;                    // which to fly (empty: all); the reference
                                                  // is flown whenever any other is
+  // Flight path: the lockstep kernel of an instruction set, or flight::fly one run at a time
+  // (Simd::scalar); empty: flight::simd_level(). The results are the same bit for bit.
+  std::optional<flight::Simd> simd;
 };
 
 // Per-thread scratch reused across samples (the reference's track, preallocated).

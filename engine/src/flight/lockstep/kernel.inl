@@ -1,0 +1,342 @@
+// The lockstep RK4 kernel, written once for B lanes and included by one translation unit per
+// instruction set (QUADMC_ISA = sse2, avx2, avx512; the flags are in engine/CMakeLists.txt).
+//
+// Bit-identity with the scalar path (model::step, model::derivative, model::rotation_of) by
+// construction: every lane performs the scalar code's IEEE operations in the scalar code's
+// order, including the association Eigen 3.4 uses for its small products and reductions (checked
+// by tests/engine/flight/lockstep_kernel_test.cpp against the scalar functions):
+//   3x3 R * v: rows 0 and 1 ((a0 + a1) + a2), row 2 (a0 + (a1 + a2)) (the packet and the scalar
+//   remainder); R^T * v, dot and norm of 3-vectors: (a0 + a1) + a2; the norm of the state's
+//   quaternion segment [w, x, y, z]: (w^2 + y^2) + (x^2 + z^2); Quaterniond::normalized() over the
+//   coefficients [x, y, z, w]: (x^2 + z^2) + (y^2 + w^2), then a division (not a reciprocal).
+// No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
+// correctly rounded on every width; the only transcendental function here, the wind profile's
+// pow, is called lane by lane through Consts::pow (the scalar path's own libm call, never a
+// vector variant). Branches of the scalar code are selects.
+//
+// Nothing from a shared header is instantiated here: a weak inline symbol built with AVX-512
+// could be picked by the linker for the baseline code. The lane type and every function live in
+// the instruction set's own namespace; only the builtins sqrt and fabs are used.
+
+#include "kernel.hpp"
+
+#ifndef QUADMC_ISA
+#error "define QUADMC_ISA (sse2, avx2, avx512) before including kernel.inl"
+#endif
+
+namespace quadmc::flight::lockstep::QUADMC_ISA {
+namespace {
+
+#define QL [[gnu::always_inline]] inline
+
+template <int B>
+struct alignas(8 * B) L {
+  double v[B];
+};
+template <int B>
+struct alignas(8 * B) M {  // lane mask: all ones or zero
+  long long v[B];
+};
+
+template <int B>
+QL L<B> bc(double a) {
+  L<B> r;
+  for (int i = 0; i < B; ++i) r.v[i] = a;
+  return r;
+}
+
+#define QL_BINARY(op)                                      \
+  template <int B>                                         \
+  QL L<B> operator op(const L<B>& a, const L<B>& b) {      \
+    L<B> r;                                                \
+    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b.v[i]; \
+    return r;                                              \
+  }                                                        \
+  template <int B>                                         \
+  QL L<B> operator op(double a, const L<B>& b) {           \
+    L<B> r;                                                \
+    for (int i = 0; i < B; ++i) r.v[i] = a op b.v[i];      \
+    return r;                                              \
+  }                                                        \
+  template <int B>                                         \
+  QL L<B> operator op(const L<B>& a, double b) {           \
+    L<B> r;                                                \
+    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b;      \
+    return r;                                              \
+  }
+QL_BINARY(+)
+QL_BINARY(-)
+QL_BINARY(*)
+QL_BINARY(/)
+#undef QL_BINARY
+
+#define QL_COMPARE(name, op)                                        \
+  template <int B>                                                  \
+  QL M<B> name(const L<B>& a, const L<B>& b) {                      \
+    M<B> r;                                                         \
+    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b.v[i] ? -1 : 0; \
+    return r;                                                       \
+  }                                                                 \
+  template <int B>                                                  \
+  QL M<B> name(const L<B>& a, double b) {                           \
+    M<B> r;                                                         \
+    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b ? -1 : 0;      \
+    return r;                                                       \
+  }
+QL_COMPARE(lt, <)
+QL_COMPARE(le, <=)
+QL_COMPARE(gt, >)
+QL_COMPARE(ge, >=)
+QL_COMPARE(eq, ==)
+#undef QL_COMPARE
+
+template <int B>
+QL M<B> operator&(const M<B>& a, const M<B>& b) {
+  M<B> r;
+  for (int i = 0; i < B; ++i) r.v[i] = a.v[i] & b.v[i];
+  return r;
+}
+
+template <int B>
+QL L<B> operator-(const L<B>& a) {
+  L<B> r;
+  for (int i = 0; i < B; ++i) r.v[i] = -a.v[i];
+  return r;
+}
+
+// m ? a : b, lane by lane.
+template <int B>
+QL L<B> sel(const M<B>& m, const L<B>& a, const L<B>& b) {
+  L<B> r;
+  for (int i = 0; i < B; ++i) r.v[i] = m.v[i] ? a.v[i] : b.v[i];
+  return r;
+}
+template <int B>
+QL L<B> sel(const M<B>& m, double a, const L<B>& b) {
+  return sel(m, bc<B>(a), b);
+}
+
+template <int B>
+QL L<B> sqrt(const L<B>& a) {
+  L<B> r;
+  for (int i = 0; i < B; ++i) r.v[i] = __builtin_sqrt(a.v[i]);  // -fno-math-errno: sqrtsd/pd
+  return r;
+}
+template <int B>
+QL L<B> abs(const L<B>& a) {
+  L<B> r;
+  for (int i = 0; i < B; ++i) r.v[i] = __builtin_fabs(a.v[i]);
+  return r;
+}
+
+// std::max(a, 0.0) and std::min(a, 1.0) as libstdc++ writes them: (a < b) ? b : a, (b < a) ? b : a.
+template <int B>
+QL L<B> max0(const L<B>& a) {
+  return sel(lt(a, 0.0), 0.0, a);
+}
+template <int B>
+QL L<B> min1(const L<B>& a) {
+  return sel(lt(bc<B>(1.0), a), 1.0, a);
+}
+// std::clamp(a, 0.0, hi): (a < 0) ? 0 : (hi < a) ? hi : a.
+template <int B>
+QL L<B> clamp0(const L<B>& a, double hi) {
+  return sel(lt(a, 0.0), 0.0, sel(lt(bc<B>(hi), a), hi, a));
+}
+
+template <int B>
+struct Rot {
+  L<B> r[3][3];
+};
+
+// Eigen's Quaterniond(w, x, y, z).normalized().toRotationMatrix() (model::rotation_of).
+template <int B>
+QL Rot<B> rotation(const L<B>& w0, const L<B>& x0, const L<B>& y0, const L<B>& z0) {
+  const L<B> n2 = (x0 * x0 + z0 * z0) + (y0 * y0 + w0 * w0);
+  const M<B> pos = gt(n2, 0.0);
+  const L<B> s = sqrt(n2);
+  const L<B> w = sel(pos, w0 / s, w0), x = sel(pos, x0 / s, x0), y = sel(pos, y0 / s, y0),
+             z = sel(pos, z0 / s, z0);
+  const L<B> tx = 2.0 * x, ty = 2.0 * y, tz = 2.0 * z;
+  const L<B> twx = tx * w, twy = ty * w, twz = tz * w;
+  const L<B> txx = tx * x, txy = ty * x, txz = tz * x;
+  const L<B> tyy = ty * y, tyz = tz * y, tzz = tz * z;
+  Rot<B> R;
+  R.r[0][0] = 1.0 - (tyy + tzz);
+  R.r[0][1] = txy - twz;
+  R.r[0][2] = txz + twy;
+  R.r[1][0] = txy + twz;
+  R.r[1][1] = 1.0 - (txx + tzz);
+  R.r[1][2] = tyz - twx;
+  R.r[2][0] = txz - twy;
+  R.r[2][1] = tyz + twx;
+  R.r[2][2] = 1.0 - (txx + tyy);
+  return R;
+}
+
+template <int B>
+struct Lanes {
+  L<B> x[17];
+};
+
+// model::derivative (dynamics.cpp) for B lanes; `gust` is MeanWind::gust_speed(t).
+template <int B>
+QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& s, const L<B>* cmd,
+                   const L<B>* turb, Lanes<B>& d) {
+  const L<B>* x = s.x;
+  const L<B>&C = f[0], &G = f[1], &D = f[2], &W = f[3], &Rr = f[4];
+  const L<B>&qw = x[6], &qx = x[7], &qy = x[8], &qz = x[9];
+  const Rot<B> Rm = rotation(qw, qx, qy, qz);
+  const auto& R = Rm.r;
+  const L<B>* V = x + 3;
+  const L<B>* Om = x + 10;
+  const L<B>* w = x + 13;
+
+  // Motors (motor.cpp: bldc, or ideal): only the rotor accelerations are needed here.
+  L<B> w_dot[4];
+  for (int r = 0; r < 4; ++r) {
+    if (k.ideal) {
+      w_dot[r] = bc<B>(0.0);
+      continue;
+    }
+    const L<B>& wr = w[r];
+    const L<B>& wc = cmd[r];
+    const L<B> ff =
+        k.feedforward ? k.back_emf * wc + ((k.ff_coeff * wc) * wc) / k.torque_constant : bc<B>(0.0);
+    const L<B> u0 = ff + k.speed_kp * (wc - wr);
+    const L<B> drag = (k.drag_torque_coeff * wr) * abs(wr);
+    const L<B> wd = (k.kr * (u0 - k.back_emf * wr) - drag) / k.bldc_den;
+    const L<B> U = u0 - k.speed_kd * wd;
+    const M<B> in_range = ge(U, 0.0) & le(U, k.voltage_max);
+    const L<B> volt = sel(in_range, U, clamp0(U, k.voltage_max));
+    const L<B> amp = (volt - k.back_emf * wr) / k.resistance;
+    w_dot[r] = sel(in_range, wd, (k.torque_constant * amp - drag) / k.rotor_inertia);
+  }
+
+  // Forces, body frame.
+  const double m = k.mass;
+  const double mg = -m * k.gravity;
+  L<B> F_G[3];
+  for (int i = 0; i < 3; ++i) F_G[i] = (R[0][i] * 0.0 + R[1][i] * mg) + R[2][i] * 0.0;
+  const L<B> thrust = k.thrust_coeff * (((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) + w[3] * w[3]);
+  L<B> F_drag[3];
+  for (int i = 0; i < 3; ++i) F_drag[i] = -((k.drag[i] * abs(V[i])) * V[i]);
+  // Ambient wind: gust * profile * e_w + turbulence; profile (y/y0)^p, 0 at y <= 0.
+  L<B> profile;
+  for (int i = 0; i < B; ++i) {
+    const double y = x[1].v[i];
+    profile.v[i] = y <= 0.0 ? 0.0 : k.pow(y / k.profile_ref_altitude, k.profile_exponent);
+  }
+  const L<B> gp = gust * profile;
+  L<B> vw[3];
+  for (int i = 0; i < 3; ++i) vw[i] = gp * k.direction[i] + turb[i];
+  // wind_force_inertial with n = R e_y.
+  const L<B> speed = sqrt((vw[0] * vw[0] + vw[1] * vw[1]) + vw[2] * vw[2]);
+  const M<B> calm = eq(speed, 0.0);
+  const L<B> e0 = vw[0] / speed, e1 = vw[1] / speed, e2 = vw[2] / speed;
+  const L<B> c = min1(abs((R[0][1] * e0 + R[1][1] * e1) + R[2][1] * e2));
+  const L<B> area = k.area_base * c + k.area_lateral * sqrt(1.0 - c * c);
+  const L<B> scale = (k.pressure_coeff * area) * speed;
+  L<B> fw[3];
+  for (int i = 0; i < 3; ++i) fw[i] = sel(calm, 0.0, scale * vw[i]);
+  L<B> F[3];
+  for (int i = 0; i < 3; ++i) {
+    const L<B> F_wind = (R[0][i] * fw[0] + R[1][i] * fw[1]) + R[2][i] * fw[2];
+    const L<B> F_T = i == 1 ? thrust : bc<B>(0.0);
+    F[i] = ((F_G[i] + F_T) + D * F_drag[i]) + W * F_wind;
+  }
+
+  // Torques, body frame (rotors.cpp).
+  const L<B> Wr = ((w[0] - w[1]) + w[2]) - w[3];
+  const L<B> Wr_dot = ((w_dot[0] - w_dot[1]) + w_dot[2]) - w_dot[3];
+  const L<B> s1 = w[0] * w[0], s2 = w[1] * w[1], s3 = w[2] * w[2], s4 = w[3] * w[3];
+  const L<B> rt[3] = {k.arm_thrust * (s4 - s2), k.drag_torque_coeff * (((s2 + s4) - s1) - s3),
+                      k.arm_thrust * (s3 - s1)};
+  const L<B> hr = k.rotor_inertia * Wr;
+  const L<B> gy[3] = {hr * Om[2], bc<B>(0.0), (-hr) * Om[0]};
+  const L<B> ac[3] = {bc<B>(0.0), (-k.rotor_inertia) * Wr_dot, bc<B>(0.0)};
+  L<B> Mt[3];
+  for (int i = 0; i < 3; ++i) Mt[i] = (rt[i] + G * gy[i]) + Rr * ac[i];
+
+  L<B>* dx = d.x;
+  dx[0] = (R[0][0] * V[0] + R[0][1] * V[1]) + R[0][2] * V[2];
+  dx[1] = (R[1][0] * V[0] + R[1][1] * V[1]) + R[1][2] * V[2];
+  dx[2] = R[2][0] * V[0] + (R[2][1] * V[1] + R[2][2] * V[2]);
+  const L<B> mV[3] = {m * V[0], m * V[1], m * V[2]};
+  const L<B> cv[3] = {Om[1] * mV[2] - Om[2] * mV[1], Om[2] * mV[0] - Om[0] * mV[2],
+                      Om[0] * mV[1] - Om[1] * mV[0]};
+  for (int i = 0; i < 3; ++i) dx[3 + i] = (F[i] + C * (-cv[i])) / m;
+  // quaternion_derivative of the unnormalised q.
+  const L<B> qc[3] = {qy * Om[2] - qz * Om[1], qz * Om[0] - qx * Om[2], qx * Om[1] - qy * Om[0]};
+  dx[6] = -0.5 * ((qx * Om[0] + qy * Om[1]) + qz * Om[2]);
+  for (int i = 0; i < 3; ++i) dx[7 + i] = 0.5 * (qw * Om[i] + qc[i]);
+  const L<B> IOm[3] = {k.inertia[0] * Om[0], k.inertia[1] * Om[1], k.inertia[2] * Om[2]};
+  const L<B> ci[3] = {Om[1] * IOm[2] - Om[2] * IOm[1], Om[2] * IOm[0] - Om[0] * IOm[2],
+                      Om[0] * IOm[1] - Om[1] * IOm[0]};
+  for (int i = 0; i < 3; ++i) dx[10 + i] = (Mt[i] + C * (-ci[i])) / k.inertia[i];
+  for (int r = 0; r < 4; ++r) dx[13 + r] = w_dot[r];
+}
+
+template <int B>
+QL void load(const double* p, L<B>& a) {
+  for (int i = 0; i < B; ++i) a.v[i] = p[i];
+}
+template <int B>
+QL void store(double* p, const L<B>& a) {
+  for (int i = 0; i < B; ++i) p[i] = a.v[i];
+}
+
+// model::step with RK4 (integrator.hpp rk4_step, then normalize_attitude and w >= 0), and the
+// new state's rotation.
+template <int B>
+[[gnu::flatten]] void step(const Consts& k, const StepIO& io) {
+  Lanes<B> x, k1, k2, k3, k4, tmp;
+  L<B> cmd[4], turb[3], f[5];
+  for (int i = 0; i < 17; ++i) load(io.x + i * B, x.x[i]);
+  for (int i = 0; i < 4; ++i) load(io.command + i * B, cmd[i]);
+  for (int i = 0; i < 3; ++i) load(io.turbulence + i * B, turb[i]);
+  for (int i = 0; i < 5; ++i) load(io.factors + i * B, f[i]);
+  const double h = io.h;
+  const double hh = 0.5 * h;
+  derivative(k, f, io.gust[0], x, cmd, turb, k1);
+  for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + hh * k1.x[i];
+  derivative(k, f, io.gust[1], tmp, cmd, turb, k2);
+  for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + hh * k2.x[i];
+  derivative(k, f, io.gust[1], tmp, cmd, turb, k3);
+  for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + h * k3.x[i];
+  derivative(k, f, io.gust[2], tmp, cmd, turb, k4);
+  const double h6 = h / 6.0;
+  for (int i = 0; i < 17; ++i)
+    x.x[i] = x.x[i] + h6 * (((k1.x[i] + 2.0 * k2.x[i]) + 2.0 * k3.x[i]) + k4.x[i]);
+  // normalize_attitude: |q| over [w, x, y, z] as Eigen reduces a 4-segment, q /= (w < 0 ? -n : n).
+  L<B>* q = x.x + 6;
+  const L<B> n = sqrt((q[0] * q[0] + q[2] * q[2]) + (q[1] * q[1] + q[3] * q[3]));
+  const L<B> dn = sel(lt(q[0], 0.0), -n, n);
+  for (int i = 0; i < 4; ++i) q[i] = q[i] / dn;
+  for (int r = 0; r < 4; ++r) x.x[13 + r] = max0(x.x[13 + r]);
+  const Rot<B> R = rotation(q[0], q[1], q[2], q[3]);
+  for (int i = 0; i < 17; ++i) store(io.x + i * B, x.x[i]);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) store(io.rotation + (3 * i + j) * B, R.r[i][j]);
+}
+
+#undef QL
+
+}  // namespace
+
+StepFn step_function(int lanes) {
+  switch (lanes) {
+    case 1:
+      return &step<1>;
+    case 2:
+      return &step<2>;
+    case 4:
+      return &step<4>;
+    case 8:
+      return &step<8>;
+    default:
+      return nullptr;
+  }
+}
+
+}  // namespace quadmc::flight::lockstep::QUADMC_ISA

@@ -1,0 +1,23 @@
+#pragma once
+// What the scalar flight loop (flight.cpp) and the lockstep one (lockstep.cpp) share: the
+// controller's measurement and the observers' per-step sample, from one run's state. Internal to
+// the flight module.
+
+#include <Eigen/Core>
+
+#include "quadmc/control/controller.hpp"
+#include "quadmc/flight/flight.hpp"
+#include "quadmc/model/dynamics.hpp"
+#include "quadmc/model/plant.hpp"
+
+namespace quadmc::flight::detail {
+
+// Ideal sensors at state x of rotation R.
+control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R);
+
+// Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
+// R is the rotation of x; s.state points to x.
+void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
+                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u);
+
+}  // namespace quadmc::flight::detail
