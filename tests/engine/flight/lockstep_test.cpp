@@ -1,0 +1,272 @@
+// flight::fly_lockstep against flight::fly, bit for bit: every run's outcome (status, end time,
+// steps, message) and every sample its observer sees (state, outputs, wind) equal the run flown
+// alone on the scalar path, whatever its lane, the batch width, the instruction set and what the
+// other lanes do (runs that diverge, time out, crash or throw beside healthy ones).
+#include "quadmc/flight/lockstep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/flight/recorder.hpp"
+
+namespace quadmc::flight {
+namespace {
+
+using testing::Recorded;
+using testing::Recorder;
+
+bool same(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+template <class V>
+bool same_all(const V& a, const V& b) {
+  for (int i = 0; i < static_cast<int>(a.size()); ++i)
+    if (!same(a[i], b[i])) return false;
+  return true;
+}
+
+// The first field that differs, or "".
+std::string diff(const Recorded& a, const Recorded& b) {
+  if (!same(a.t, b.t)) return "t";
+  if (!same_all(a.state, b.state)) return "state";
+  if (!same_all(a.position, b.position)) return "position";
+  if (!same_all(a.velocity_body, b.velocity_body)) return "velocity_body";
+  if (!same_all(a.velocity_inertial, b.velocity_inertial)) return "velocity_inertial";
+  if (!same_all(a.euler, b.euler)) return "euler";
+  if (!same_all(a.omega, b.omega)) return "omega";
+  if (!same_all(a.wind, b.wind)) return "wind";
+  if (!same_all(a.desired, b.desired)) return "desired";
+  if (!same_all(a.w, b.w)) return "w";
+  if (!same_all(a.w_cmd, b.w_cmd)) return "w_cmd";
+  if (!same_all(a.current, b.current)) return "current";
+  if (!same_all(a.voltage, b.voltage)) return "voltage";
+  if (a.maneuvering != b.maneuvering) return "maneuvering";
+  return "";
+}
+
+void expect_same_run(const Recorder& scalar, const Outcome& so, const Recorder& lane,
+                     const Outcome& lo, const std::string& where) {
+  EXPECT_EQ(so.status, lo.status) << where;
+  EXPECT_TRUE(same(so.end_time, lo.end_time))
+      << where << ": " << so.end_time << " vs " << lo.end_time;
+  EXPECT_EQ(so.steps, lo.steps) << where;
+  EXPECT_EQ(so.message, lo.message) << where;
+  EXPECT_EQ(scalar.starts, lane.starts) << where;
+  EXPECT_EQ(scalar.finishes, lane.finishes) << where;
+  EXPECT_EQ(lane.outcome.status, lo.status) << where;
+  if (scalar.starts && lane.starts) {
+    EXPECT_EQ(diff(scalar.initial, lane.initial), "") << where;
+  }
+  ASSERT_EQ(scalar.samples.size(), lane.samples.size()) << where;
+  for (std::size_t i = 0; i < scalar.samples.size(); ++i) {
+    const std::string d = diff(scalar.samples[i], lane.samples[i]);
+    ASSERT_EQ(d, "") << where << ": step " << i + 1 << " of " << scalar.samples.size();
+  }
+}
+
+std::vector<Factors> all_factor_sets() {
+  std::vector<Factors> v;
+  for (int b = 0; b < 32; ++b)
+    v.push_back({(b & 1) != 0, (b & 2) != 0, (b & 4) != 0, (b & 8) != 0, (b & 16) != 0});
+  return v;
+}
+
+std::vector<Simd> levels() {
+  std::vector<Simd> v;
+  for (Simd s : {Simd::sse2, Simd::avx2, Simd::avx512})
+    if (simd_supported(s)) v.push_back(s);
+  return v;
+}
+
+// A run's set-up: factors, and what makes it fail (or not).
+struct RunSpec {
+  Factors factors;
+  Limits limits;
+  long throw_at = -1;  // the observer throws at this step
+  bool reads_wind = true;
+};
+
+class Throwing : public Recorder {
+ public:
+  Throwing(bool wind, long at) : Recorder(wind), at_(at) {}
+  void on_step(const StepSample& s) override {
+    Recorder::on_step(s);
+    if (static_cast<long>(samples.size()) == at_) throw std::runtime_error("observer gave up");
+  }
+
+ private:
+  long at_;
+};
+
+bool stop_now(void* ctx) {
+  return *static_cast<const bool*>(ctx);
+}
+bool g_true = true;
+
+// Flies `specs` alone (scalar) and in lockstep at every level and lane width, runs in `order`.
+// Returns the scalar outcomes' statuses (what the test covered).
+std::vector<Status> check(const FlightConfig& cfg, const std::vector<RunSpec>& specs,
+                          std::uint64_t seed, const std::string& what) {
+  const random::Stream stream(seed, 3, random::Purpose::turbulence);
+  const std::size_t n = specs.size();
+  std::vector<Throwing> scalar_rec;
+  scalar_rec.reserve(n);
+  std::vector<Outcome> scalar_out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    scalar_rec.emplace_back(specs[i].reads_wind, specs[i].throw_at);
+    random::Stream rng = stream;
+    Observer* obs[] = {&scalar_rec[i]};
+    scalar_out[i] = fly(cfg, specs[i].factors, &rng, obs, specs[i].limits);
+  }
+  std::mt19937 shuffle(static_cast<unsigned>(seed));
+  for (const Simd level : levels()) {
+    for (const int lanes : {1, 2, 4, 8}) {
+      // The runs in another order each time: each lands in another lane among other neighbours.
+      std::vector<std::size_t> order(n);
+      for (std::size_t i = 0; i < n; ++i) order[i] = i;
+      std::shuffle(order.begin(), order.end(), shuffle);
+      std::vector<Throwing> rec;
+      rec.reserve(n);
+      std::vector<Observer*> obs(n);
+      std::vector<LockstepRun> runs(n);
+      for (std::size_t j = 0; j < n; ++j) {
+        const RunSpec& sp = specs[order[j]];
+        rec.emplace_back(sp.reads_wind, sp.throw_at);
+        obs[j] = &rec[j];
+        runs[j] = {sp.factors, std::span<Observer* const>(&obs[j], 1), sp.limits};
+      }
+      const std::vector<Outcome> out = fly_lockstep(cfg, runs, &stream, level, lanes);
+      EXPECT_EQ(out.size(), n);
+      if (out.size() != n) return {};
+      for (std::size_t j = 0; j < n; ++j) {
+        const std::size_t i = order[j];
+        expect_same_run(scalar_rec[i], scalar_out[i], rec[j], out[j],
+                        what + ", " + simd_name(level) + " x" + std::to_string(lanes) + ", run " +
+                            std::to_string(i) + " in lane " + std::to_string(j % lanes));
+        if (::testing::Test::HasFatalFailure()) return {};
+      }
+    }
+  }
+  std::vector<Status> st;
+  for (const Outcome& o : scalar_out) st.push_back(o.status);
+  return st;
+}
+
+int count(const std::vector<Status>& v, Status s) {
+  return static_cast<int>(std::count(v.begin(), v.end(), s));
+}
+
+FlightConfig short_turbulent(double duration) {
+  FlightConfig cfg;
+  cfg.scenario.duration = duration;
+  cfg.scenario.maneuver_start = std::min(cfg.scenario.maneuver_start, 0.5 * duration);
+  cfg.wind.turbulence.enabled = true;
+  return cfg;
+}
+
+TEST(Lockstep, EveryFactorSetEqualsTheScalarPathOnEveryWidth) {
+  std::vector<RunSpec> specs;
+  for (const Factors& f : all_factor_sets()) specs.push_back({f, {}, -1, specs.size() % 2 == 0});
+  const auto st = check(short_turbulent(2.5), specs, 11, "32 factor sets, turbulent");
+  EXPECT_EQ(count(st, Status::ok), 32);
+}
+
+TEST(Lockstep, FailingLanesDoNotDisturbTheirNeighbours) {
+  const auto factors = all_factor_sets();
+  std::vector<RunSpec> specs;
+  for (int i = 0; i < 12; ++i) specs.push_back({factors[(7 * i) % 32], {}, -1, true});
+  specs[1].limits.max_speed = 0.05;         // "diverged" at take-off
+  specs[4].limits.max_distance = 0.3;       // diverged on the climb
+  specs[6].limits.max_rate = 1e-3;          // diverged as soon as it rotates
+  specs[7].throw_at = 700;                  // the observer throws: error
+  specs[9].limits.should_stop = &stop_now;  // the caller's limit: timeout at step 500
+  specs[9].limits.stop_ctx = &g_true;
+  specs[9].limits.check_every = 500;
+  specs[10].limits.max_speed = -1.0;  // fails at the first step
+  const auto st = check(short_turbulent(2.0), specs, 12, "failing lanes");
+  EXPECT_EQ(count(st, Status::diverged), 4);
+  EXPECT_EQ(count(st, Status::error), 1);
+  EXPECT_EQ(count(st, Status::timeout), 1);
+  EXPECT_EQ(count(st, Status::ok), 6);
+}
+
+TEST(Lockstep, LanesFailingAtDifferentTimesFlyAsAlone) {
+  // A controller far too slow: the runs tilt over or diverge, each at its own step, with limits
+  // that never stop them beside the default ones; a stopped lane goes on being computed (reset to
+  // rest) next to the lanes still flying.
+  FlightConfig cfg = short_turbulent(6.0);
+  cfg.controller.rate_hz = 4.0;
+  std::vector<RunSpec> specs;
+  Limits loose;
+  loose.max_speed = loose.max_rate = loose.max_distance = 1e300;
+  for (const Factors& f : all_factor_sets()) specs.push_back({f, loose, -1, true});
+  specs[3].limits = {};
+  specs.resize(12);
+  const std::vector<Status> st = check(cfg, specs, 13, "unstable controller, no limits");
+  EXPECT_EQ(count(st, Status::ok), 0);
+  // And the steps at which they stopped differ (checked on the scalar path).
+  std::vector<long> steps;
+  for (const RunSpec& sp : specs) {
+    random::Stream rng(13, 3, random::Purpose::turbulence);
+    steps.push_back(fly(cfg, sp.factors, &rng, {}, sp.limits).steps);
+  }
+  std::sort(steps.begin(), steps.end());
+  EXPECT_GE(std::unique(steps.begin(), steps.end()) - steps.begin(), 3);
+}
+
+TEST(Lockstep, GroundedIdealMotorsAndCalmAirToo) {
+  std::vector<RunSpec> specs;
+  for (const Factors& f : all_factor_sets()) specs.push_back({f, {}, -1, true});
+  specs.resize(10);
+  FlightConfig heavy = short_turbulent(1.0);
+  heavy.vehicle.mass = 40.0;  // thrust never exceeds the weight: grounded
+  EXPECT_EQ(count(check(heavy, specs, 14, "grounded"), Status::grounded), 10);
+  FlightConfig ideal = short_turbulent(2.0);
+  ideal.motor.model = MotorModel::ideal;
+  check(ideal, specs, 15, "ideal motors");
+  FlightConfig calm;
+  calm.scenario.duration = 5.5;  // no turbulence, the paper's gusts and manoeuvre
+  check(calm, specs, 16, "no turbulence");
+  FlightConfig raw = calm;
+  raw.controller.derivative = DerivativeKind::raw;
+  raw.motor.speed_feedforward = false;
+  raw.motor.speed_kd = 1e-3;
+  check(raw, specs, 17, "raw derivative, no feed-forward, speed kd");
+}
+
+TEST(Lockstep, AConfigurationErrorFailsEveryRunAsAlone) {
+  FlightConfig bad = short_turbulent(1.0);
+  bad.controller.rate_hz = 300.0;  // 1 / (rate dt) is not a whole number
+  std::vector<RunSpec> specs(3);
+  check(bad, specs, 18, "bad control rate");
+  // Turbulence on but no stream: every run says so.
+  std::vector<LockstepRun> runs(2);
+  const auto out = fly_lockstep(short_turbulent(1.0), runs, nullptr, Simd::sse2, 2);
+  for (const Outcome& o : out) {
+    EXPECT_EQ(o.status, Status::error);
+    EXPECT_NE(o.message.find("no turbulence stream"), std::string::npos) << o.message;
+  }
+}
+
+TEST(Lockstep, SimdLevelsParseAndTheChosenOneRuns) {
+  EXPECT_EQ(parse_simd("scalar"), Simd::scalar);
+  EXPECT_EQ(parse_simd("avx512"), Simd::avx512);
+  EXPECT_THROW(parse_simd("neon"), std::invalid_argument);
+  EXPECT_TRUE(simd_supported(Simd::sse2));
+  EXPECT_TRUE(simd_supported(simd_level()));
+  EXPECT_EQ(simd_lanes(Simd::avx512), 8);
+  FlightConfig dopri;
+  dopri.integrator.kind = IntegratorKind::dopri5;
+  EXPECT_EQ(lockstep_lanes(dopri, Simd::avx2), 1);  // flown one by one
+  EXPECT_EQ(lockstep_lanes(FlightConfig{}, Simd::scalar), 1);
+}
+
+}  // namespace
+}  // namespace quadmc::flight
