@@ -55,7 +55,8 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
 }
 
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
-                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u) {
+                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
+                 const Eigen::Vector3d& desired) {
   const FlightConfig& cfg = plant.cfg;
   model::Outputs out;
   model::motor_outputs(cfg, x, u, out);
@@ -73,7 +74,7 @@ void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, doubl
   // The ambient wind, whether or not factor W is on.
   s.wind_inertial = with_wind ? model::ambient_wind(plant, t, x, u)
                               : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  s.desired_velocity = desired_velocity(cfg.scenario, t);
+  s.desired_velocity = desired;
   s.maneuvering = maneuvering(cfg.scenario, t);
   s.voltage_saturated = 0;
   for (double v : out.motor_voltage) {
@@ -120,11 +121,12 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
     GroundState ground;
     ground.rest_pose = x;
     model::turbulence::State ts;
+    model::turbulence::AltitudeScales altitude_scales;
     if (turbulent) ts = model::turbulence::stationary_start(*turbulence);
 
     StepSample sample;
     if (!observers.empty()) {
-      detail::fill_sample(sample, plant, with_wind, t, x, R, u);
+      detail::fill_sample(sample, plant, with_wind, t, x, R, u, desired_velocity(cfg.scenario, t));
       for (Observer* o : observers) o->on_start(sample);
     }
 
@@ -142,7 +144,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
         const double y = x[model::idx::position + 1];
         const Eigen::Vector3d v_rel = R * model::velocity_body(x) - plant.wind.at(t, y);
         const model::turbulence::Scales sc =
-            model::turbulence::scales(cfg.wind.turbulence, y, v_rel.norm());
+            model::turbulence::scales(cfg.wind.turbulence, y, v_rel.norm(), altitude_scales);
         ts = model::turbulence::step(ts, sc, dt, *turbulence);
         u.turbulence = model::turbulence::inertial(ts, sc, plant.wind.direction());
       }
@@ -159,7 +161,8 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       }
 
       if (!observers.empty()) {
-        detail::fill_sample(sample, plant, with_wind, t, x, R, u);
+        detail::fill_sample(sample, plant, with_wind, t, x, R, u,
+                            desired_velocity(cfg.scenario, t));
         for (Observer* o : observers) o->on_step(sample);
       }
       if (verdict.status != Status::ok) {

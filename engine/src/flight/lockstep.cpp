@@ -195,6 +195,8 @@ class Batch {
   control::ControllerState cs_[kMaxLanes];
   GroundState ground_[kMaxLanes];
   model::turbulence::State ts_[kMaxLanes];
+  model::turbulence::AltitudeScales altitude_[kMaxLanes];
+  alignas(64) double profile_[kMaxLanes] = {};
   StepSample sample_[kMaxLanes];
   bool with_wind_[kMaxLanes] = {};
   bool alive_[kMaxLanes] = {};
@@ -240,13 +242,14 @@ void Batch::fly() {
     for (const Observer* o : runs_[l].observers) with_wind_[l] = with_wind_[l] || o->reads_wind();
     if (!runs_[l].observers.empty()) {
       guarded(l, t, [&] {
-        detail::fill_sample(sample_[l], plant_, with_wind_[l], t, xs_[l], R_[l], u_[l]);
+        detail::fill_sample(sample_[l], plant_, with_wind_[l], t, xs_[l], R_[l], u_[l],
+                            desired_velocity(cfg_.scenario, t));
         for (Observer* o : runs_[l].observers) o->on_start(sample_[l]);
       });
     }
   }
 
-  lockstep::StepIO io{x_, rot_, cmd_, turb_, fac_, 0.0, dt, {0.0, 0.0, 0.0}};
+  lockstep::StepIO io{x_, rot_, cmd_, turb_, fac_, profile_, 0.0, dt, {0.0, 0.0, 0.0}};
   const bool ideal = cfg_.motor.model == MotorModel::ideal;
   for (long n = 0; n < n_steps; ++n) {
     int live = 0;
@@ -271,6 +274,9 @@ void Batch::fly() {
         });
       }
     }
+    // The wind profile at the step's start, for the turbulence and the kernel's first stage.
+    const double gust0 = plant_.wind.gust_speed(t);
+    for (int l = 0; l < B_; ++l) profile_[l] = plant_.wind.profile_factor(X(idx::position + 1, l));
     if (turbulent) {
       // Held over the step; one draw for every lane (the same stream, common random numbers).
       double normals[model::turbulence::kNormalsPerStep];
@@ -279,9 +285,11 @@ void Batch::fly() {
         if (!alive_[l]) continue;
         const model::StateVector& x = xs_[l];
         const double y = x[idx::position + 1];
-        const Eigen::Vector3d v_rel = R_[l] * model::velocity_body(x) - plant_.wind.at(t, y);
+        // MeanWind::at(t, y), its profile factor worked out above.
+        const Eigen::Vector3d mean = (gust0 * profile_[l]) * plant_.wind.direction();
+        const Eigen::Vector3d v_rel = R_[l] * model::velocity_body(x) - mean;
         const model::turbulence::Scales sc =
-            model::turbulence::scales(cfg_.wind.turbulence, y, v_rel.norm());
+            model::turbulence::scales(cfg_.wind.turbulence, y, v_rel.norm(), altitude_[l]);
         ts_[l] = model::turbulence::step(ts_[l], sc, dt, normals);
         u_[l].turbulence = model::turbulence::inertial(ts_[l], sc, plant_.wind.direction());
         for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = u_[l].turbulence[i];
@@ -289,11 +297,12 @@ void Batch::fly() {
     }
 
     io.t = t;
-    io.gust[0] = plant_.wind.gust_speed(t);
+    io.gust[0] = gust0;
     io.gust[1] = plant_.wind.gust_speed(t + 0.5 * dt);
     io.gust[2] = plant_.wind.gust_speed(t + dt);
     fn_(k_, io);
     t = static_cast<double>(n + 1) * dt;
+    const Eigen::Vector3d desired = desired_velocity(cfg_.scenario, t);
 
     for (int l = 0; l < n_; ++l) {
       if (!alive_[l]) continue;
@@ -317,7 +326,7 @@ void Batch::fly() {
       out.end_time = t;
       if (!run.observers.empty()) {
         guarded(l, t, [&] {
-          detail::fill_sample(sample_[l], plant_, with_wind_[l], t, x, R_[l], u_[l]);
+          detail::fill_sample(sample_[l], plant_, with_wind_[l], t, x, R_[l], u_[l], desired);
           for (Observer* o : run.observers) o->on_step(sample_[l]);
         });
         if (!alive_[l]) continue;

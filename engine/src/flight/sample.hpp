@@ -16,8 +16,10 @@ namespace quadmc::flight::detail {
 control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R);
 
 // Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
-// R is the rotation of x; s.state points to x.
+// R is the rotation of x; s.state points to x; `desired` is desired_velocity(scenario, t) (the
+// lockstep loop works it out once for all its runs).
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
-                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u);
+                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
+                 const Eigen::Vector3d& desired);
 
 }  // namespace quadmc::flight::detail

@@ -37,18 +37,35 @@ void moment_integrals(double x, double& i0, double& i1, double& i2) {
 
 }  // namespace
 
-Scales scales(const Turbulence& p, double altitude, double airspeed) {
-  const double h_ft = std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
+AltitudeScales altitude_scales(const Turbulence& p, double altitude) {
+  AltitudeScales a;
+  a.h_ft = std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
+  const double k = 0.177 + 0.000823 * a.h_ft;
+  a.Lw = a.h_ft * kFoot;
+  a.Luv = a.h_ft / std::pow(k, 1.2) * kFoot;
+  a.sigma_w = 0.1 * p.w20;
+  a.sigma_uv = a.sigma_w / std::pow(k, 0.4);
+  return a;
+}
+
+Scales scales(const AltitudeScales& a, const Turbulence& p, double airspeed) {
   const double V = std::max(airspeed, p.min_airspeed);
-  const double k = 0.177 + 0.000823 * h_ft;
-  const double Lw = h_ft * kFoot;
-  const double Luv = h_ft / std::pow(k, 1.2) * kFoot;
   Scales s;
-  s.sigma_w = 0.1 * p.w20;
-  s.sigma_u = s.sigma_v = s.sigma_w / std::pow(k, 0.4);
-  s.tau_u = s.tau_v = Luv / V;
-  s.tau_w = Lw / V;
+  s.sigma_w = a.sigma_w;
+  s.sigma_u = s.sigma_v = a.sigma_uv;
+  s.tau_u = s.tau_v = a.Luv / V;
+  s.tau_w = a.Lw / V;
   return s;
+}
+
+Scales scales(const Turbulence& p, double altitude, double airspeed) {
+  return scales(altitude_scales(p, altitude), p, airspeed);
+}
+
+Scales scales(const Turbulence& p, double altitude, double airspeed, AltitudeScales& memo) {
+  const double h_ft = std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
+  if (!(memo.h_ft == h_ft)) memo = altitude_scales(p, altitude);
+  return scales(memo, p, airspeed);
 }
 
 State stationary_start(random::Stream& rng) {
@@ -82,9 +99,13 @@ State step(const State& s, const Scales& sc, double dt, const double* normals) {
   const double nu = normals[0], nv = normals[1], n1 = normals[2], n2 = normals[3];
   State o;
   // First order: exact OU update; sqrt(1 - a^2) via expm1 for accuracy at dt << tau.
-  const double au = std::exp(-dt / sc.tau_u), av = std::exp(-dt / sc.tau_v);
-  o.u = au * s.u + std::sqrt(-std::expm1(-2.0 * dt / sc.tau_u)) * nu;
-  o.v = av * s.v + std::sqrt(-std::expm1(-2.0 * dt / sc.tau_v)) * nv;
+  // tau_u == tau_v (Dryden low altitude): the same exp and expm1 serve both, the same values.
+  const bool uv = sc.tau_v == sc.tau_u;
+  const double au = std::exp(-dt / sc.tau_u), av = uv ? au : std::exp(-dt / sc.tau_v);
+  const double bu = std::sqrt(-std::expm1(-2.0 * dt / sc.tau_u));
+  const double bv = uv ? bu : std::sqrt(-std::expm1(-2.0 * dt / sc.tau_v));
+  o.u = au * s.u + bu * nu;
+  o.v = av * s.v + bv * nv;
   // Second order, scaled coordinates y1 = p^{3/2} x1, y2 = p^{1/2} x2 of x' = [[-p,1],[0,-p]] x +
   // [0,1] xi (p = 1/tau, unit white noise): transition e^{-x} [[1, x], [0, 1]] with x = dt p and
   // noise covariance [[I2, I1], [I1, I0]](x); output (1 - sqrt3) y1 + sqrt3 y2 has unit variance.

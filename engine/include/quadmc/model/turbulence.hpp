@@ -36,6 +36,17 @@ struct Scales {
   double tau_u = 0.0, tau_v = 0.0, tau_w = 0.0;        // s (L / V)
 };
 Scales scales(const Turbulence& p, double altitude, double airspeed);
+// The part that depends on the altitude alone (two powers), at h_ft = the floored, capped altitude
+// in feet; scales() is altitude_scales() then scales(a, p, airspeed).
+struct AltitudeScales {
+  double h_ft = -1.0;  // ft; -1: none yet
+  double Lw = 0.0, Luv = 0.0, sigma_w = 0.0, sigma_uv = 0.0;
+};
+AltitudeScales altitude_scales(const Turbulence& p, double altitude);
+Scales scales(const AltitudeScales& a, const Turbulence& p, double airspeed);
+// The same values as scales(p, altitude, airspeed), the altitude part reused from `memo` while
+// h_ft is unchanged (below min_altitude it always is).
+Scales scales(const Turbulence& p, double altitude, double airspeed, AltitudeScales& memo);
 
 // A state drawn from the stationary distribution (draws kNormalsPerStep normals).
 State stationary_start(random::Stream& rng);

@@ -36,6 +36,7 @@ struct StepIO {
   const double* command;     // [4][B] held rotor speed commands
   const double* turbulence;  // [3][B] held turbulent wind, inertial
   const double* factors;     // [5][B] 0/1: centripetal, gyro, drag, wind, rotor_inertia
+  const double* profile;     // [B] MeanWind::profile_factor at the state's altitude (first stage)
   double t, h;
   double gust[3];  // MeanWind::gust_speed at t, t + h/2, t + h
 };

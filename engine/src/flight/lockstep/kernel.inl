@@ -180,9 +180,10 @@ struct Lanes {
 };
 
 // model::derivative (dynamics.cpp) for B lanes; `gust` is MeanWind::gust_speed(t).
+// `profile_at`: the wind profile factor of every lane's altitude when known (else worked out).
 template <int B>
 QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& s, const L<B>* cmd,
-                   const L<B>* turb, Lanes<B>& d) {
+                   const L<B>* turb, const L<B>* profile_at, Lanes<B>& d) {
   const L<B>* x = s.x;
   const L<B>&C = f[0], &G = f[1], &D = f[2], &W = f[3], &Rr = f[4];
   const L<B>&qw = x[6], &qx = x[7], &qy = x[8], &qz = x[9];
@@ -223,9 +224,13 @@ QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& 
   for (int i = 0; i < 3; ++i) F_drag[i] = -((k.drag[i] * abs(V[i])) * V[i]);
   // Ambient wind: gust * profile * e_w + turbulence; profile (y/y0)^p, 0 at y <= 0.
   L<B> profile;
-  for (int i = 0; i < B; ++i) {
-    const double y = x[1].v[i];
-    profile.v[i] = y <= 0.0 ? 0.0 : k.pow(y / k.profile_ref_altitude, k.profile_exponent);
+  if (profile_at) {
+    profile = *profile_at;
+  } else {
+    for (int i = 0; i < B; ++i) {
+      const double y = x[1].v[i];
+      profile.v[i] = y <= 0.0 ? 0.0 : k.pow(y / k.profile_ref_altitude, k.profile_exponent);
+    }
   }
   const L<B> gp = gust * profile;
   L<B> vw[3];
@@ -291,20 +296,21 @@ QL void store(double* p, const L<B>& a) {
 template <int B>
 [[gnu::flatten]] void step(const Consts& k, const StepIO& io) {
   Lanes<B> x, k1, k2, k3, k4, tmp;
-  L<B> cmd[4], turb[3], f[5];
+  L<B> cmd[4], turb[3], f[5], profile;
   for (int i = 0; i < 17; ++i) load(io.x + i * B, x.x[i]);
   for (int i = 0; i < 4; ++i) load(io.command + i * B, cmd[i]);
   for (int i = 0; i < 3; ++i) load(io.turbulence + i * B, turb[i]);
   for (int i = 0; i < 5; ++i) load(io.factors + i * B, f[i]);
+  load(io.profile, profile);
   const double h = io.h;
   const double hh = 0.5 * h;
-  derivative(k, f, io.gust[0], x, cmd, turb, k1);
+  derivative(k, f, io.gust[0], x, cmd, turb, &profile, k1);
   for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + hh * k1.x[i];
-  derivative(k, f, io.gust[1], tmp, cmd, turb, k2);
+  derivative(k, f, io.gust[1], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k2);
   for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + hh * k2.x[i];
-  derivative(k, f, io.gust[1], tmp, cmd, turb, k3);
+  derivative(k, f, io.gust[1], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k3);
   for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + h * k3.x[i];
-  derivative(k, f, io.gust[2], tmp, cmd, turb, k4);
+  derivative(k, f, io.gust[2], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k4);
   const double h6 = h / 6.0;
   for (int i = 0; i < 17; ++i)
     x.x[i] = x.x[i] + h6 * (((k1.x[i] + 2.0 * k2.x[i]) + 2.0 * k3.x[i]) + k4.x[i]);
