@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "lockstep/consts.hpp"
 #include "lockstep/kernel.hpp"
 #include "quadmc/control/controller.hpp"
 #include "quadmc/flight/divergence.hpp"
@@ -32,42 +33,6 @@ double scalar_pow(double a, double b) {
   return std::pow(a, b);
 }
 
-lockstep::Consts consts_of(const FlightConfig& cfg, const model::Plant& plant) {
-  const Vehicle& v = cfg.vehicle;
-  const Motor& m = cfg.motor;
-  lockstep::Consts k{};
-  k.mass = v.mass;
-  k.gravity = v.gravity;
-  k.thrust_coeff = v.thrust_coeff;
-  k.arm_thrust = v.thrust_coeff * v.arm_length;
-  k.drag_torque_coeff = v.drag_torque_coeff;
-  k.rotor_inertia = v.rotor_inertia;
-  k.inertia[0] = v.inertia.Ixx;
-  k.inertia[1] = v.inertia.Iyy;
-  k.inertia[2] = v.inertia.Izz;
-  for (int i = 0; i < 3; ++i) k.drag[i] = v.drag_coeff[i];
-  k.ideal = m.model == MotorModel::ideal;
-  k.feedforward = m.speed_feedforward;
-  k.back_emf = m.back_emf;
-  k.resistance = m.resistance;
-  k.torque_constant = m.torque_constant;
-  k.speed_kp = m.speed_kp;
-  k.speed_kd = m.speed_kd;
-  k.voltage_max = m.voltage_max;
-  k.kr = m.torque_constant / m.resistance;
-  k.bldc_den = v.rotor_inertia + k.kr * m.speed_kd;
-  k.ff_coeff = m.resistance * v.drag_torque_coeff;
-  k.pressure_coeff = cfg.wind.pressure_coeff;
-  const double r = v.body_radius;
-  k.area_base = v.fill_base * std::numbers::pi * r * r;
-  k.area_lateral = v.fill_lateral * std::numbers::pi * r * v.body_height;
-  for (int i = 0; i < 3; ++i) k.direction[i] = plant.wind.direction()[i];
-  k.profile_ref_altitude = cfg.wind.profile_ref_altitude;
-  k.profile_exponent = cfg.wind.profile_exponent;
-  k.pow = &scalar_pow;
-  return k;
-}
-
 bool cpu_has(Simd s) {
   switch (s) {
     case Simd::scalar:
@@ -81,7 +46,9 @@ bool cpu_has(Simd s) {
   return false;
 }
 
-lockstep::StepFn step_fn(Simd s, int lanes) {
+}  // namespace
+
+lockstep::StepFn lockstep::step_function(Simd s, int lanes) {
   switch (s) {
     case Simd::sse2:
       return lockstep::sse2::step_function(lanes);
@@ -94,6 +61,8 @@ lockstep::StepFn step_fn(Simd s, int lanes) {
   }
   return nullptr;
 }
+
+namespace {
 
 Simd default_level() {
   if (const char* e = std::getenv("QUADMC_SIMD"); e && *e) {
@@ -360,6 +329,42 @@ void Batch::fly() {
 
 }  // namespace
 
+lockstep::Consts lockstep::consts_of(const FlightConfig& cfg, const model::Plant& plant) {
+  const Vehicle& v = cfg.vehicle;
+  const Motor& m = cfg.motor;
+  lockstep::Consts k{};
+  k.mass = v.mass;
+  k.gravity = v.gravity;
+  k.thrust_coeff = v.thrust_coeff;
+  k.arm_thrust = v.thrust_coeff * v.arm_length;
+  k.drag_torque_coeff = v.drag_torque_coeff;
+  k.rotor_inertia = v.rotor_inertia;
+  k.inertia[0] = v.inertia.Ixx;
+  k.inertia[1] = v.inertia.Iyy;
+  k.inertia[2] = v.inertia.Izz;
+  for (int i = 0; i < 3; ++i) k.drag[i] = v.drag_coeff[i];
+  k.ideal = m.model == MotorModel::ideal;
+  k.feedforward = m.speed_feedforward;
+  k.back_emf = m.back_emf;
+  k.resistance = m.resistance;
+  k.torque_constant = m.torque_constant;
+  k.speed_kp = m.speed_kp;
+  k.speed_kd = m.speed_kd;
+  k.voltage_max = m.voltage_max;
+  k.kr = m.torque_constant / m.resistance;
+  k.bldc_den = v.rotor_inertia + k.kr * m.speed_kd;
+  k.ff_coeff = m.resistance * v.drag_torque_coeff;
+  k.pressure_coeff = cfg.wind.pressure_coeff;
+  const double r = v.body_radius;
+  k.area_base = v.fill_base * std::numbers::pi * r * r;
+  k.area_lateral = v.fill_lateral * std::numbers::pi * r * v.body_height;
+  for (int i = 0; i < 3; ++i) k.direction[i] = plant.wind.direction()[i];
+  k.profile_ref_altitude = cfg.wind.profile_ref_altitude;
+  k.profile_exponent = cfg.wind.profile_exponent;
+  k.pow = &scalar_pow;
+  return k;
+}
+
 bool simd_supported(Simd s) {
   return cpu_has(s);
 }
@@ -426,7 +431,7 @@ std::vector<Outcome> fly_lockstep(const FlightConfig& cfg, std::span<const Locks
     return out;
   }
   const int B = lanes > 0 ? lanes : simd_lanes(simd);
-  const lockstep::StepFn fn = step_fn(simd, B);
+  const lockstep::StepFn fn = lockstep::step_function(simd, B);
   if (fn == nullptr) {
     for (auto& o : out) {
       o.status = Status::error;
@@ -435,7 +440,7 @@ std::vector<Outcome> fly_lockstep(const FlightConfig& cfg, std::span<const Locks
     return out;
   }
   const model::Plant plant(cfg);
-  const lockstep::Consts k = consts_of(cfg, plant);
+  const lockstep::Consts k = lockstep::consts_of(cfg, plant);
   for (std::size_t first = 0; first < runs.size(); first += static_cast<std::size_t>(B)) {
     const std::size_t count = std::min<std::size_t>(B, runs.size() - first);
     Outcome* o = out.data() + first;

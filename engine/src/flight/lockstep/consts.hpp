@@ -1,0 +1,19 @@
+#pragma once
+// The baseline side of the lockstep kernel (lockstep.cpp): its constants from a configuration and
+// the kernel of a level and width. Kept out of kernel.hpp, which the per-instruction-set
+// translation units include and which must not pull in shared inline code.
+
+#include "kernel.hpp"
+#include "quadmc/config/params.hpp"
+#include "quadmc/flight/lockstep.hpp"
+#include "quadmc/model/plant.hpp"
+
+namespace quadmc::flight::lockstep {
+
+// What the kernel needs from `cfg`, in the scalar model's arithmetic.
+Consts consts_of(const FlightConfig& cfg, const model::Plant& plant);
+
+// The kernel of `s` (not scalar) for `lanes` lanes (1, 2, 4, 8); null otherwise.
+StepFn step_function(Simd s, int lanes);
+
+}  // namespace quadmc::flight::lockstep
