@@ -11,6 +11,7 @@
 #include <string>
 
 #include "quadmc/flight/flight.hpp"
+#include "quadmc/flight/lockstep.hpp"
 #include "quadmc/runner/metrics.hpp"
 #include "quadmc/runner/sample_flight.hpp"
 
@@ -154,7 +155,8 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
       duration_varied = duration_varied || p.pointer == "/scenario/duration";
     if (duration_varied) continue;  // cannot be cut: judge by the probe alone
     runner::SampleOptions o;
-    o.run_time_limit_s = 4 * per_flight + 0.5;  // bounded even if the rate probe misjudged
+    // Bounded even if the rate probe misjudged; a lockstep batch flies its runs in one span.
+    o.run_time_limit_s = 4 * per_flight * flight::lockstep_lanes(full, flight::simd_level()) + 0.5;
     runner::SampleScratch scratch;
     const auto rows = runner::fly_sample(t, k, o, scratch);
     if (!rows) continue;
