@@ -16,6 +16,7 @@
 #include "quadmc/model/step.hpp"
 #include "quadmc/model/turbulence.hpp"
 #include "quadmc/model/wind.hpp"
+#include "sample.hpp"
 
 namespace quadmc::flight {
 namespace {
@@ -36,6 +37,15 @@ void require_step(const FlightConfig& cfg) {
   }
 }
 
+std::string failure_message(const Verdict& v, double t) {
+  return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
+         " s";
+}
+
+}  // namespace
+
+namespace detail {
+
 control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R) {
   control::Measurement m;
   m.position = model::position(x);
@@ -44,10 +54,9 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
   return m;
 }
 
-// Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
-// R is the rotation of x.
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
-                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u) {
+                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
+                 const Eigen::Vector3d& desired) {
   const FlightConfig& cfg = plant.cfg;
   model::Outputs out;
   model::motor_outputs(cfg, x, u, out);
@@ -65,7 +74,7 @@ void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, doubl
   // The ambient wind, whether or not factor W is on.
   s.wind_inertial = with_wind ? model::ambient_wind(plant, t, x, u)
                               : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  s.desired_velocity = desired_velocity(cfg.scenario, t);
+  s.desired_velocity = desired;
   s.maneuvering = maneuvering(cfg.scenario, t);
   s.voltage_saturated = 0;
   for (double v : out.motor_voltage) {
@@ -73,12 +82,7 @@ void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, doubl
   }
 }
 
-std::string failure_message(const Verdict& v, double t) {
-  return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
-         " s";
-}
-
-}  // namespace
+}  // namespace detail
 
 long control_ratio(const FlightConfig& cfg) {
   require_step(cfg);
@@ -117,11 +121,12 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
     GroundState ground;
     ground.rest_pose = x;
     model::turbulence::State ts;
+    model::turbulence::AltitudeScales altitude_scales;
     if (turbulent) ts = model::turbulence::stationary_start(*turbulence);
 
     StepSample sample;
     if (!observers.empty()) {
-      fill_sample(sample, plant, with_wind, t, x, R, u);
+      detail::fill_sample(sample, plant, with_wind, t, x, R, u, desired_velocity(cfg.scenario, t));
       for (Observer* o : observers) o->on_start(sample);
     }
 
@@ -129,7 +134,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       t = static_cast<double>(n) * dt;
       if (n % ratio == 0) {
         const control::Update up =
-            control::update(gains, cs, measure(x, R), reference(cfg.scenario, t), t);
+            control::update(gains, cs, detail::measure(x, R), reference(cfg.scenario, t), t);
         cs = up.state;
         u.rotor_speed_cmd = up.rotor_speed_cmd;
         model::follow_command(cfg.motor, u.rotor_speed_cmd, x);
@@ -139,7 +144,7 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
         const double y = x[model::idx::position + 1];
         const Eigen::Vector3d v_rel = R * model::velocity_body(x) - plant.wind.at(t, y);
         const model::turbulence::Scales sc =
-            model::turbulence::scales(cfg.wind.turbulence, y, v_rel.norm());
+            model::turbulence::scales(cfg.wind.turbulence, y, v_rel.norm(), altitude_scales);
         ts = model::turbulence::step(ts, sc, dt, *turbulence);
         u.turbulence = model::turbulence::inertial(ts, sc, plant.wind.direction());
       }
@@ -156,7 +161,8 @@ Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* tur
       }
 
       if (!observers.empty()) {
-        fill_sample(sample, plant, with_wind, t, x, R, u);
+        detail::fill_sample(sample, plant, with_wind, t, x, R, u,
+                            desired_velocity(cfg.scenario, t));
         for (Observer* o : observers) o->on_step(sample);
       }
       if (verdict.status != Status::ok) {
