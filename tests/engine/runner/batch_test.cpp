@@ -139,6 +139,34 @@ TEST(Batch, AnExceptionInASampleStopsTheBatchAndPropagates) {
   EXPECT_LE(flushed, 3u);
 }
 
+// A partial file's done flags reach the disk with the next batch's fsync, or with an empty batch
+// (PartialFile::write): run_batch gives one after rows were written and before it returns or the
+// flush period passes -- never two in a row, never before any rows.
+TEST(Batch, AnEmptyBatchSyncsOnlyAfterRows) {
+  std::vector<std::uint64_t> samples{0, 1, 2, 3, 4};
+  std::vector<std::size_t> calls;
+  BatchOptions o;
+  o.threads = 2;
+  o.flush_samples = 1;
+  o.flush_seconds = 0.002;
+  run_batch(
+      samples, fake_sample, [&](std::span<const io::SampleRows> b) { calls.push_back(b.size()); },
+      o, nullptr);
+  ASSERT_FALSE(calls.empty());
+  EXPECT_EQ(calls.back(), 0u) << "the rows last written were not synced";
+  std::size_t rows = 0;
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    rows += calls[i];
+    if (calls[i] == 0) {
+      EXPECT_GT(i, 0u);
+      if (i > 0) {
+        EXPECT_GT(calls[i - 1], 0u) << "two syncs in a row at call " << i;
+      }
+    }
+  }
+  EXPECT_EQ(rows, samples.size());
+}
+
 TEST(Batch, ProgressLinesEndWithASummary) {
   std::ostringstream os;
   Progress p(ProgressMode::lines, 8, os);
