@@ -1,12 +1,10 @@
 #include "quadmc/flight/lockstep.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <exception>
 #include <memory>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -27,59 +25,6 @@ namespace {
 
 namespace idx = model::idx;
 constexpr int kMaxLanes = 8;
-
-// The scalar path's pow, out of line so the kernels call exactly it, lane by lane.
-double scalar_pow(double a, double b) {
-  return std::pow(a, b);
-}
-
-bool cpu_has(Simd s) {
-  switch (s) {
-    case Simd::scalar:
-    case Simd::sse2:
-      return true;
-    case Simd::avx2:
-      return __builtin_cpu_supports("avx2");
-    case Simd::avx512:
-      return __builtin_cpu_supports("avx512f");
-  }
-  return false;
-}
-
-}  // namespace
-
-lockstep::StepFn lockstep::step_function(Simd s, int lanes) {
-  switch (s) {
-    case Simd::sse2:
-      return lockstep::sse2::step_function(lanes);
-    case Simd::avx2:
-      return lockstep::avx2::step_function(lanes);
-    case Simd::avx512:
-      return lockstep::avx512::step_function(lanes);
-    case Simd::scalar:
-      break;
-  }
-  return nullptr;
-}
-
-namespace {
-
-Simd default_level() {
-  if (const char* e = std::getenv("QUADMC_SIMD"); e && *e) {
-    const Simd s = parse_simd(e);
-    if (!cpu_has(s))
-      throw std::invalid_argument(std::string("QUADMC_SIMD=") + e + ": this CPU cannot run it");
-    return s;
-  }
-  if (cpu_has(Simd::avx512)) return Simd::avx512;
-  if (cpu_has(Simd::avx2)) return Simd::avx2;
-  return Simd::sse2;
-}
-
-std::atomic<int>& chosen_level() {
-  static std::atomic<int> level{-1};
-  return level;
-}
 
 std::string failure_message(const Verdict& v, double t) {
   return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
@@ -329,90 +274,9 @@ void Batch::fly() {
 
 }  // namespace
 
-lockstep::Consts lockstep::consts_of(const FlightConfig& cfg, const model::Plant& plant) {
-  const Vehicle& v = cfg.vehicle;
-  const Motor& m = cfg.motor;
-  lockstep::Consts k{};
-  k.mass = v.mass;
-  k.gravity = v.gravity;
-  k.thrust_coeff = v.thrust_coeff;
-  k.arm_thrust = v.thrust_coeff * v.arm_length;
-  k.drag_torque_coeff = v.drag_torque_coeff;
-  k.rotor_inertia = v.rotor_inertia;
-  k.inertia[0] = v.inertia.Ixx;
-  k.inertia[1] = v.inertia.Iyy;
-  k.inertia[2] = v.inertia.Izz;
-  for (int i = 0; i < 3; ++i) k.drag[i] = v.drag_coeff[i];
-  k.ideal = m.model == MotorModel::ideal;
-  k.feedforward = m.speed_feedforward;
-  k.back_emf = m.back_emf;
-  k.resistance = m.resistance;
-  k.torque_constant = m.torque_constant;
-  k.speed_kp = m.speed_kp;
-  k.speed_kd = m.speed_kd;
-  k.voltage_max = m.voltage_max;
-  k.kr = m.torque_constant / m.resistance;
-  k.bldc_den = v.rotor_inertia + k.kr * m.speed_kd;
-  k.ff_coeff = m.resistance * v.drag_torque_coeff;
-  k.pressure_coeff = cfg.wind.pressure_coeff;
-  const double r = v.body_radius;
-  k.area_base = v.fill_base * std::numbers::pi * r * r;
-  k.area_lateral = v.fill_lateral * std::numbers::pi * r * v.body_height;
-  for (int i = 0; i < 3; ++i) k.direction[i] = plant.wind.direction()[i];
-  k.profile_ref_altitude = cfg.wind.profile_ref_altitude;
-  k.profile_exponent = cfg.wind.profile_exponent;
-  k.pow = &scalar_pow;
-  return k;
-}
-
-bool simd_supported(Simd s) {
-  return cpu_has(s);
-}
-
-Simd parse_simd(const std::string& name) {
-  for (int i = 0; i < 4; ++i)
-    if (name == kSimdNames[i]) return static_cast<Simd>(i);
-  throw std::invalid_argument("unknown SIMD level '" + name +
-                              "' (known: scalar, sse2, avx2, avx512)");
-}
-
-const char* simd_name(Simd s) {
-  return kSimdNames[static_cast<int>(s)];
-}
-
-Simd simd_level() {
-  int v = chosen_level().load(std::memory_order_relaxed);
-  if (v < 0) {
-    v = static_cast<int>(default_level());
-    chosen_level().store(v, std::memory_order_relaxed);
-  }
-  return static_cast<Simd>(v);
-}
-
-void set_simd_level(Simd s) {
-  if (!cpu_has(s))
-    throw std::invalid_argument(std::string("SIMD level ") + simd_name(s) +
-                                ": this CPU cannot run it");
-  chosen_level().store(static_cast<int>(s), std::memory_order_relaxed);
-}
-
-int simd_lanes(Simd s) {
-  switch (s) {
-    case Simd::scalar:
-      return 1;
-    case Simd::sse2:
-      return 2;
-    case Simd::avx2:
-      return 4;
-    case Simd::avx512:
-      return 8;
-  }
-  return 1;
-}
-
 int lockstep_lanes(const FlightConfig& cfg, Simd simd) {
   const bool batched =
-      simd != Simd::scalar && cpu_has(simd) && cfg.integrator.kind == IntegratorKind::rk4;
+      simd != Simd::scalar && simd_supported(simd) && cfg.integrator.kind == IntegratorKind::rk4;
   return batched ? simd_lanes(simd) : 1;
 }
 
@@ -420,7 +284,7 @@ std::vector<Outcome> fly_lockstep(const FlightConfig& cfg, std::span<const Locks
                                   const random::Stream* turbulence, Simd simd, int lanes) {
   std::vector<Outcome> out(runs.size());
   const bool batched =
-      simd != Simd::scalar && cpu_has(simd) && cfg.integrator.kind == IntegratorKind::rk4;
+      simd != Simd::scalar && simd_supported(simd) && cfg.integrator.kind == IntegratorKind::rk4;
   if (!batched) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       random::Stream rng =
