@@ -22,9 +22,11 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kThreadEfficiency = 0.98;  // docs/performance.md, 2 threads
-// Start-up, results file creation, flushes and fsyncs of `quadmc run`: smoke.json (8 runs of
-// 13 ms) took 0.37 s in all here (docs/studies.md, "The estimate").
-constexpr double kFixedOverhead_s = 0.3;
+// Start-up, results file creation, flushes and fsyncs of `quadmc run`, measured on a quiet
+// machine: smoke.json (8 short runs) 0.08 s in all, paper-table1.json (3 runs, trajectories
+// kept) 0.17-0.20 s of which ~0.05 s is flying (docs/studies.md, "The estimate"). Under load
+// it was 0.37 s; the estimate is for the machine as it is when the study runs.
+constexpr double kFixedOverhead_s = 0.1;
 constexpr double kSignalsPerStep = 39;  // TrajectoryRecorder: t + 38 signal components
 constexpr double kReferenceStride = runner::ReferenceTrack::kStride;
 

@@ -8,7 +8,8 @@ namespace quadmc::control {
 namespace {
 
 double wrap_angle(double a) {
-  // To (-pi, pi]; remainder keeps it exact for angles already in range.
+  // To (-pi, pi]; remainder keeps it exact for angles already in range, so those skip it.
+  if (std::abs(a) < std::numbers::pi) return a;
   const double r = std::remainder(a, 2.0 * std::numbers::pi);
   return r <= -std::numbers::pi ? r + 2.0 * std::numbers::pi : r;
 }

@@ -119,6 +119,9 @@ std::size_t metric_by_name(const std::string& name) {
 }
 
 double wrap_angle(double a) {
+  // remainder is exact, so an angle already inside (-pi, pi) is its own result: skip the libm
+  // call (2 % of a turbulent run, docs/performance.md) without changing a bit.
+  if (std::abs(a) < std::numbers::pi) return a;
   return std::remainder(a, 2.0 * std::numbers::pi);
 }
 

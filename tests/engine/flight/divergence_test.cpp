@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -50,6 +51,43 @@ TEST(Divergence, EachCheck) {
     EXPECT_EQ(check_divergence(x, lim).status, deg < 90.0 ? Status::ok : Status::tilt_exceeded)
         << deg;
   }
+}
+
+// The squared-norm shortcut gives the verdict (and the reported value) of comparing the norm
+// itself, on vectors within a few ulps of each limit, past it and far below it, for limits
+// small, ordinary, huge, infinite and negative.
+TEST(Divergence, ShortcutGivesTheNormsVerdictAtTheLimit) {
+  std::mt19937_64 gen(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  long near = 0;
+  for (double limit :
+       {1e-3, 0.7, 50.0, 1e4, 3e150, 1e200, std::numeric_limits<double>::infinity(), -1.0}) {
+    Limits lim;
+    lim.max_speed = limit;
+    for (int n = 0; n < 20000; ++n) {
+      Eigen::Vector3d d(unit(gen), unit(gen), unit(gen));
+      if (d.norm() == 0.0) continue;
+      d /= d.norm();
+      const double L = std::isfinite(limit) ? std::abs(limit) : 1e300;
+      // Around the limit by -8..+8 ulps of the norm, or anywhere in [0, 2 L].
+      double r = n % 2 ? L * (1.0 + (n % 17 - 8) * std::numeric_limits<double>::epsilon())
+                       : L * (1.0 + unit(gen));
+      const Eigen::Vector3d v = r * d;
+      model::StateVector x = hovering();
+      x.segment<3>(idx::velocity) = v;
+      if (!x.allFinite()) continue;
+      const double norm = v.norm();
+      const Verdict got = check_divergence(x, lim);
+      const bool over = norm > limit;
+      ASSERT_EQ(got.status, over ? Status::diverged : Status::ok)
+          << "limit " << limit << " |v| " << norm;
+      if (over) {
+        ASSERT_EQ(got.value, norm);
+      }
+      near += std::abs(norm - L) <= 16 * std::numeric_limits<double>::epsilon() * L ? 1 : 0;
+    }
+  }
+  EXPECT_GT(near, 10000);  // the boundary was really probed
 }
 
 // Positive velocity feedback on x (negative gains) makes the pitch channel run away.

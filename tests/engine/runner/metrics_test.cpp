@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <numbers>
+#include <random>
+#include <vector>
 
 #include "quadmc/flight/flight.hpp"
 #include "support/tolerance.hpp"
@@ -139,6 +143,34 @@ TEST(Metrics, YawDifferenceIsWrapped) {
   EXPECT_NEAR(wrap_angle(2 * std::numbers::pi - 0.1), -0.1, 1e-15);
   EXPECT_NEAR(wrap_angle(-2 * std::numbers::pi + 0.1), 0.1, 1e-15);
   EXPECT_NEAR(wrap_angle(0.3), 0.3, 0.0);
+}
+
+// The in-range shortcut returns what std::remainder returns, bit for bit (signed zeros, +-pi,
+// the doubles next to pi, NaN, and angles of many turns).
+TEST(Metrics, WrapAngleIsRemainderBitForBit) {
+  const double pi = std::numbers::pi;
+  std::vector<double> a = {0.0,
+                           -0.0,
+                           pi,
+                           -pi,
+                           std::nextafter(pi, 0.0),
+                           std::nextafter(pi, 4.0),
+                           -std::nextafter(pi, 0.0),
+                           -std::nextafter(pi, 4.0),
+                           2 * pi,
+                           -2 * pi,
+                           3 * pi,
+                           1e-300,
+                           1e300,
+                           std::numeric_limits<double>::infinity(),
+                           std::numeric_limits<double>::quiet_NaN()};
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> u(-40.0, 40.0);
+  for (int i = 0; i < 100000; ++i) a.push_back(u(gen));
+  for (double v : a) {
+    const double want = std::remainder(v, 2.0 * pi), got = wrap_angle(v);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want)) << v;
+  }
 }
 
 TEST(Metrics, PhasesSplitAtTheManoeuvreStart) {
