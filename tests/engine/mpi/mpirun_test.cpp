@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <thread>
 
 #include "quadmc/io/results.hpp"
@@ -91,7 +92,25 @@ std::size_t count(const std::string& text, const std::string& what) {
   return n;
 }
 
+// After mpirun has ended on a killed rank, a surviving rank may still be finishing its last
+// flush (it handles mpirun's SIGTERM like SIGINT, and a process inside fsync dies only when the
+// fsync returns): the partial stays locked for that moment, and any reader is told so. Wait for
+// the lock to go (seen in CI on a loaded machine), for at most a minute.
+void wait_until_unlocked(const fs::path& partial) {
+  for (int i = 0; i < 600; ++i) {
+    try {
+      (void)io::read_results(partial);
+      return;
+    } catch (const std::exception& e) {
+      if (std::string(e.what()).find("open for writing by another process") == std::string::npos)
+        return;  // another problem: the caller's read reports it
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
 std::uint64_t done_samples(const fs::path& partial) {
+  wait_until_unlocked(partial);
   const auto r = io::read_results(partial);
   std::uint64_t n = 0;
   for (std::uint64_t k = 0; k < r.sample_count; ++k) n += r.sample_done(k);

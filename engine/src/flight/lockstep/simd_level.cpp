@@ -25,7 +25,6 @@ bool cpu_has(Simd s) {
   return false;
 }
 
-
 }  // namespace
 
 lockstep::StepFn lockstep::step_function(Simd s, int lanes) {
