@@ -22,11 +22,13 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kThreadEfficiency = 0.98;  // docs/performance.md, 2 threads
-// Start-up, results file creation, flushes and fsyncs of `quadmc run`, measured on a quiet
-// machine: smoke.json (8 short runs) 0.08 s in all, paper-table1.json (3 runs, trajectories
-// kept) 0.17-0.20 s of which ~0.05 s is flying (docs/studies.md, "The estimate"). Under load
-// it was 0.37 s; the estimate is for the machine as it is when the study runs.
-constexpr double kFixedOverhead_s = 0.1;
+// Start-up, results file creation, flushes and fsyncs of `quadmc run`, and the compression and
+// writing of kept trajectories, which the timed flights leave out. Measured on a quiet machine
+// (docs/studies.md, "The estimate"): inertia-sweep.json (18 runs, 0.132 s of flying on 2
+// threads) took 0.16 s in all; paper-table1.json (3 runs, 0.044 s of flying, 2.34 MB of
+// trajectories) 0.17-0.20 s. Under load it was 0.37 s for smoke.json (0.08 s quiet).
+constexpr double kFixedOverhead_s = 0.05;
+constexpr double kTrajectorySecondsPerByte = 0.05e-6;  // 0.05 s per MB of raw trajectory data
 constexpr double kSignalsPerStep = 39;  // TrajectoryRecorder: t + 38 signal components
 constexpr double kReferenceStride = runner::ReferenceTrack::kStride;
 
@@ -103,7 +105,8 @@ Estimate estimate_resources(const study::Study& s, unsigned threads) {
   e.memory_bytes =
       e.threads * (steps * kReferenceStride * sizeof(double) + (kept > 0 ? traj_per_sample : 0.0)) +
       runs * columns * sizeof(double) + 64e6;  // + the program itself
-  e.disk_bytes = runs * columns * sizeof(double) + kept * traj_per_sample;
+  e.trajectory_bytes = kept * traj_per_sample;
+  e.disk_bytes = runs * columns * sizeof(double) + e.trajectory_bytes;
   e.memory_available = available_memory();
   std::error_code ec;
   const auto sp = std::filesystem::space(".", ec);
@@ -180,7 +183,7 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
   const double busy = std::min<double>(e.threads, samples);
   e.total_s = e.per_run_s * static_cast<double>(s.variants.size()) * samples /
                   (busy * (busy > 1 ? kThreadEfficiency : 1.0)) +
-              kFixedOverhead_s;
+              kFixedOverhead_s + e.trajectory_bytes * kTrajectorySecondsPerByte;
   return e;
 }
 

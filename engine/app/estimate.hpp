@@ -14,11 +14,12 @@ struct Estimate {
   double per_run_s = 0;  // mean wall time of one run at full duration, one thread
   double total_s = 0;    // all runs on `threads` threads
   unsigned threads = 1;
-  int timed_samples = 0;      // samples flown (all variants each) to measure
-  double timed_fraction = 0;  // simulated time flown / full duration, per timed flight
-  bool probe_cut = false;     // the rate probe hit its wall budget (very slow flights)
-  double memory_bytes = 0;    // peak resident estimate of a run with `threads` threads
-  double disk_bytes = 0;      // results file + trajectory side data
+  int timed_samples = 0;        // samples flown (all variants each) to measure
+  double timed_fraction = 0;    // simulated time flown / full duration, per timed flight
+  bool probe_cut = false;       // the rate probe hit its wall budget (very slow flights)
+  double memory_bytes = 0;      // peak resident estimate of a run with `threads` threads
+  double disk_bytes = 0;        // results file + trajectory side data
+  double trajectory_bytes = 0;  // the kept trajectories' raw data (part of disk_bytes)
   double memory_available = 0, disk_available = 0;  // this machine (disk: current directory)
 };
 
