@@ -376,5 +376,49 @@ TEST(Cli, RerunOfAFileWithoutMetricWindowsFliesTheWholePhases) {
   EXPECT_FALSE(std::isnan(c.metrics[c.metric_index("e_rotor1")][1]));
 }
 
+// validate's estimate (issue 15 item 5): a 1e-9 s step (5.6e9 steps per 6 s flight) is judged by
+// a bounded probe instead of flown; it would time out every run and needs terabytes, so validate
+// and run refuse it (exit 2, naming memory and --allow-large) and run creates no file;
+// --allow-large turns the refusal into warnings. A study whose runs all exceed
+// run_time_limit_s is valid, with the warning.
+TEST(Cli, ValidateIsBoundedAndRefusesAStudyTheMachineCannotHold) {
+  const auto d = scratch_dir("resources");
+  auto smoke = nlohmann::json::parse(slurp(fs::path(QUADMC_SOURCE_DIR) / "studies/smoke.json"));
+  smoke.erase("$schema");
+  auto tiny = smoke;
+  tiny["base"]["integrator"]["dt"] = 1e-9;
+  const std::string tiny_study = (d / "tiny.json").string();
+  std::ofstream(tiny_study) << tiny.dump();
+  auto limited = smoke;
+  limited["outputs"]["run_time_limit_s"] = 1e-4;
+  const std::string limited_study = (d / "limited.json").string();
+  std::ofstream(limited_study) << limited.dump();
+
+  const fs::path log = d / "log";
+  fs::remove(log);
+  EXPECT_EQ(run({"validate", tiny_study, "--threads", "2"}, log), 2) << slurp(log);
+  std::string text = slurp(log);
+  EXPECT_NE(text.find("/outputs/run_time_limit_s: every run would exceed it"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("of memory"), std::string::npos) << text;
+  EXPECT_NE(text.find("--allow-large"), std::string::npos) << text;
+
+  fs::remove(log);
+  const fs::path out = d / "tiny.h5";
+  EXPECT_EQ(run({"run", tiny_study, "-o", out.string(), "--progress", "none"}, log), 2)
+      << slurp(log);
+  EXPECT_NE(slurp(log).find("of memory"), std::string::npos) << slurp(log);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+
+  fs::remove(log);
+  EXPECT_EQ(run({"validate", tiny_study, "--threads", "2", "--allow-large"}, log), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("warning: needs about"), std::string::npos) << slurp(log);
+
+  fs::remove(log);
+  EXPECT_EQ(run({"validate", limited_study}, log), 0) << slurp(log);
+  EXPECT_NE(slurp(log).find("every run would exceed it"), std::string::npos) << slurp(log);
+}
+
 }  // namespace
 }  // namespace quadmc::runner
