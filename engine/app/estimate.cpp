@@ -28,7 +28,7 @@ constexpr double kThreadEfficiency = 0.98;  // docs/performance.md, 2 threads
 // threads) took 0.16 s in all; paper-table1.json (3 runs, 0.044 s of flying, 2.34 MB of
 // trajectories) 0.17-0.20 s. Under load it was 0.37 s for smoke.json (0.08 s quiet).
 constexpr double kFixedOverhead_s = 0.05;
-constexpr double kTrajectorySecondsPerByte = 0.05e-6;  // 0.05 s per MB of raw trajectory data
+constexpr double kTrajectorySecondsPerByte = 0.04e-6;  // 0.04 s per MB of raw trajectory data
 constexpr double kSignalsPerStep = 39;  // TrajectoryRecorder: t + 38 signal components
 constexpr double kReferenceStride = runner::ReferenceTrack::kStride;
 
