@@ -283,8 +283,7 @@ int lockstep_lanes(const FlightConfig& cfg, Simd simd) {
 std::vector<Outcome> fly_lockstep(const FlightConfig& cfg, std::span<const LockstepRun> runs,
                                   const random::Stream* turbulence, Simd simd, int lanes) {
   std::vector<Outcome> out(runs.size());
-  const bool batched =
-      simd != Simd::scalar && simd_supported(simd) && cfg.integrator.kind == IntegratorKind::rk4;
+  const bool batched = lockstep_lanes(cfg, simd) > 1;  // every kernel level has 2 lanes or more
   if (!batched) {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       random::Stream rng =
