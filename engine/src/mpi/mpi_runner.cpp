@@ -53,6 +53,7 @@ void work(const study::Study& s, const runner::RunOptions& o, const std::string&
   bo.flush_samples = std::numeric_limits<std::size_t>::max();  // one sink call per block
   bo.flush_seconds = std::numeric_limits<double>::infinity();
   bo.interrupt = o.interrupt;
+  runner::set_grouping(bo, s, o.interrupt);
   for (;;) {
     const auto block = detail::receive_samples();
     if (block.empty()) return;

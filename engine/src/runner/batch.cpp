@@ -51,8 +51,17 @@ BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunct
     try {
       tbb::task_arena arena(resolve_threads(options.threads));
       arena.execute([&] {
+        // Task i: samples [i g, (i + 1) g) of the list; g = 1 unless a group function is set,
+        // and never so large that a thread would have no task.
+        const std::size_t threads = static_cast<std::size_t>(resolve_threads(options.threads));
+        const std::size_t share = (samples.size() + threads - 1) / threads;
+        const std::size_t g =
+            options.fly_group
+                ? std::clamp<std::size_t>(options.group, 1, std::max<std::size_t>(share, 1))
+                : 1;
+        const std::size_t tasks = (samples.size() + g - 1) / g;
         tbb::parallel_for(
-            tbb::blocked_range<std::size_t>(0, samples.size(), 1),
+            tbb::blocked_range<std::size_t>(0, tasks, 1),
             [&](const tbb::blocked_range<std::size_t>& range) {
               for (std::size_t i = range.begin(); i != range.end(); ++i) {
                 if (stop_requested()) {
@@ -60,12 +69,22 @@ BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunct
                   return;
                 }
                 try {
-                  auto rows = fly(samples[i]);
-                  if (rows) {
-                    finished.push(std::move(*rows));
-                    notify();
+                  const auto take = [&](std::optional<io::SampleRows>& rows) {
+                    if (rows) {
+                      finished.push(std::move(*rows));
+                      notify();
+                    } else {
+                      any_interrupted = true;
+                    }
+                  };
+                  if (g == 1) {
+                    auto rows = fly(samples[i]);
+                    take(rows);
                   } else {
-                    any_interrupted = true;
+                    const std::size_t first = i * g;
+                    auto rows = options.fly_group(
+                        samples.subspan(first, std::min(g, samples.size() - first)));
+                    for (auto& r : rows) take(r);
                   }
                 } catch (...) {
                   std::lock_guard lock(error_mutex);

@@ -7,6 +7,9 @@
 #include <deque>
 #include <exception>
 #include <limits>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
 
 #include "quadmc/flight/flight.hpp"
 #include "quadmc/flight/lockstep.hpp"
@@ -120,77 +123,87 @@ io::Trajectory TrajectoryRecorder::take(const std::string& variant, const Factor
   return t;
 }
 
-std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sample,
-                                         const SampleOptions& options, SampleScratch& scratch) {
+namespace {
+
+// One sample on its way: its rows, configuration, and every run's observers and limits, the
+// reference first (the others' difference metrics read its track as it flies).
+struct SampleJob {
+  io::SampleRows rows;
+  std::vector<bool> wanted;
+  bool fly = false;  // some run is to be flown and the configuration was built
+  FlightConfig cfg;
+  std::vector<std::size_t> order;
+  std::deque<MetricsAccumulator> metrics;
+  std::deque<TrajectoryRecorder> trajectory;
+  std::deque<RunClock> clocks;
+  std::vector<std::vector<flight::Observer*>> observers;
+  std::vector<flight::LockstepRun> runs;
+  std::optional<ReferenceRecorder> recorder;
+  std::optional<random::Stream> turbulence;
+};
+
+void prepare(SampleJob& job, const study::Study& s, std::uint64_t sample,
+             const SampleOptions& options, ReferenceTrack& track) {
   const std::size_t V = s.variants.size();
   const std::size_t ref = s.reference_variant;
-  io::SampleRows rows;
+  io::SampleRows& rows = job.rows;
   rows.sample = sample;
   rows.runs.resize(V);
   for (auto& r : rows.runs) {
     r.status = io::kStatusNotRun;
     r.metrics.assign(kMetricCount, kNaN);
   }
-  std::vector<bool> wanted =
-      options.variants.empty() ? std::vector<bool>(V, true) : options.variants;
+  job.wanted = options.variants.empty() ? std::vector<bool>(V, true) : options.variants;
   bool any = false;
-  for (std::size_t v = 0; v < V; ++v) any = any || wanted[v];
-  if (!any) return rows;
-  wanted[ref] = true;  // the difference metrics need it
+  for (std::size_t v = 0; v < V; ++v) any = any || job.wanted[v];
+  if (!any) return;
+  job.wanted[ref] = true;  // the difference metrics need it
 
-  FlightConfig cfg;
   try {
-    cfg = study::config_for_sample(s, sample);
+    job.cfg = study::config_for_sample(s, sample);
   } catch (const std::exception& e) {
     for (std::size_t v = 0; v < V; ++v)
-      if (wanted[v]) {
+      if (job.wanted[v]) {
         rows.runs[v].status = static_cast<std::int32_t>(flight::Status::error);
         rows.runs[v].wall_time_s = 0.0;
         rows.runs[v].message = std::string("configuration: ") + e.what();
       }
-    return rows;
+    return;
   }
-  const double steps = cfg.scenario.duration / cfg.integrator.dt;
+  job.fly = true;
+  const double steps = job.cfg.scenario.duration / job.cfg.integrator.dt;
   if (std::isfinite(steps) && steps > 0 && steps < 1e9)
-    scratch.reference.reserve(static_cast<std::size_t>(steps) + 2);
+    track.reserve(static_cast<std::size_t>(steps) + 2);
 
-  std::vector<std::size_t> order{ref};
+  job.order = {ref};
   for (std::size_t v = 0; v < V; ++v)
-    if (v != ref && wanted[v]) order.push_back(v);
-
-  // Every run's observers and limits, then all flown together (flight::fly_lockstep: in lockstep
-  // batches, or one by one on the scalar path), the reference first in the first batch.
-  const std::size_t n = order.size();
-  std::deque<MetricsAccumulator> metrics;
-  std::deque<TrajectoryRecorder> trajectory;
-  std::vector<std::vector<flight::Observer*>> observers(n);
-  std::deque<RunClock> clocks;
-  std::vector<flight::LockstepRun> runs(n);
-  ReferenceRecorder recorder(scratch.reference);
+    if (v != ref && job.wanted[v]) job.order.push_back(v);
+  const std::size_t n = job.order.size();
+  job.observers.resize(n);
+  job.runs.resize(n);
+  job.recorder.emplace(track);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t v = order[i];
-    metrics.emplace_back(cfg, v == ref ? nullptr : &scratch.reference);
-    trajectory.emplace_back(options.decimation);
-    clocks.emplace_back(options.run_time_limit_s, options.interrupt);
-    observers[i].push_back(&clocks.back());
-    observers[i].push_back(&metrics.back());
-    if (v == ref) observers[i].push_back(&recorder);
-    if (options.keep_trajectories) observers[i].push_back(&trajectory.back());
-    runs[i].factors = s.variants[v].factors;
-    runs[i].observers = observers[i];
-    runs[i].limits.should_stop = &should_stop;
-    runs[i].limits.stop_ctx = &clocks.back().stop;
+    const std::size_t v = job.order[i];
+    job.metrics.emplace_back(job.cfg, v == ref ? nullptr : &track);
+    job.trajectory.emplace_back(options.decimation);
+    job.clocks.emplace_back(options.run_time_limit_s, options.interrupt);
+    job.observers[i].push_back(&job.clocks.back());
+    job.observers[i].push_back(&job.metrics.back());
+    if (v == ref) job.observers[i].push_back(&*job.recorder);
+    if (options.keep_trajectories) job.observers[i].push_back(&job.trajectory.back());
+    job.runs[i].factors = s.variants[v].factors;
+    job.runs[i].observers = job.observers[i];
+    job.runs[i].limits.should_stop = &should_stop;
+    job.runs[i].limits.stop_ctx = &job.clocks.back().stop;
   }
-  const flight::Simd simd = options.simd ? *options.simd : flight::simd_level();
-  const random::Stream turbulence(s.seed, sample, random::Purpose::turbulence);
-  std::vector<flight::Outcome> outcomes = flight::fly_lockstep(cfg, runs, &turbulence, simd);
-  if (options.interrupt && options.interrupt->load()) return std::nullopt;
-  // Wall time: a batch's span shared equally by the runs flown in it.
-  const std::size_t lanes = static_cast<std::size_t>(flight::lockstep_lanes(cfg, simd));
+  job.turbulence.emplace(s.seed, sample, random::Purpose::turbulence);
+}
 
+void finish(SampleJob& job, const study::Study& s, const SampleOptions& options,
+            std::vector<flight::Outcome>& outcomes) {
   const flight::Status ref_status = outcomes[0].status;
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t v = order[i];
+  for (std::size_t i = 0; i < job.order.size(); ++i) {
+    const std::size_t v = job.order[i];
     flight::Outcome& outcome = outcomes[i];
     if (outcome.status == flight::Status::timeout) {  // the runner's limit: say which
       char buf[128];
@@ -198,17 +211,65 @@ std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sa
                     options.run_time_limit_s, outcome.end_time);
       outcome.message = buf;
     }
-    const MetricValues m = metrics[i].finish(outcome, ref_status);
-    auto& row = rows.runs[v];
+    const MetricValues m = job.metrics[i].finish(outcome, ref_status);
+    auto& row = job.rows.runs[v];
     row.status = static_cast<std::int32_t>(outcome.status);
-    const std::size_t batch_runs = std::min(lanes, n - i / lanes * lanes);
-    row.wall_time_s = clocks[i].seconds() / static_cast<double>(batch_runs);
+    // Wall time: a batch's span shared equally by the runs flown in it.
+    row.wall_time_s = job.clocks[i].seconds() / static_cast<double>(outcome.batch_runs);
     row.message = outcome.message;
     row.metrics.assign(m.begin(), m.end());
-    if (options.keep_trajectories && wanted[v])
-      rows.trajectories.push_back(trajectory[i].take(s.variants[v].name, runs[i].factors));
+    if (options.keep_trajectories && job.wanted[v])
+      job.rows.trajectories.push_back(
+          job.trajectory[i].take(s.variants[v].name, job.runs[i].factors));
   }
-  return rows;
+}
+
+}  // namespace
+
+std::vector<std::optional<io::SampleRows>> fly_samples(const study::Study& s,
+                                                       std::span<const std::uint64_t> samples,
+                                                       std::span<const SampleOptions> options,
+                                                       SampleScratch& scratch) {
+  const std::size_t n = samples.size();
+  if (options.size() != n) throw std::invalid_argument("fly_samples: one SampleOptions per sample");
+  if (scratch.references.size() < n) scratch.references.resize(n);
+  std::deque<SampleJob> jobs(n);
+  std::vector<flight::LockstepGroup> groups;
+  std::vector<std::size_t> flown;  // the jobs behind groups
+  for (std::size_t j = 0; j < n; ++j) {
+    prepare(jobs[j], s, samples[j], options[j], scratch.references[j]);
+    if (!jobs[j].fly) continue;
+    groups.push_back({&jobs[j].cfg, jobs[j].runs, &*jobs[j].turbulence});
+    flown.push_back(j);
+  }
+  const SampleOptions& o0 = options.empty() ? SampleOptions{} : options[0];
+  const flight::Simd simd = o0.simd ? *o0.simd : flight::simd_level();
+  std::vector<std::vector<flight::Outcome>> outcomes = flight::fly_lockstep(groups, simd);
+  std::vector<std::optional<io::SampleRows>> out(n);
+  for (std::size_t j = 0; j < n; ++j)
+    if (options[j].interrupt && options[j].interrupt->load()) return out;  // all std::nullopt
+  for (std::size_t g = 0; g < flown.size(); ++g)
+    finish(jobs[flown[g]], s, options[flown[g]], outcomes[g]);
+  for (std::size_t j = 0; j < n; ++j) out[j] = std::move(jobs[j].rows);
+  return out;
+}
+
+std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sample,
+                                         const SampleOptions& options, SampleScratch& scratch) {
+  return std::move(fly_samples(s, std::span<const std::uint64_t>(&sample, 1),
+                               std::span<const SampleOptions>(&options, 1), scratch)[0]);
+}
+
+std::size_t samples_per_batch(const study::Study& s, flight::Simd simd) {
+  const std::size_t V = s.variants.size();
+  std::size_t lanes = 1;
+  try {
+    lanes = static_cast<std::size_t>(flight::lockstep_lanes(s.base, simd));
+  } catch (const std::exception&) {
+    return 1;
+  }
+  if (lanes <= 1 || V == 0) return 1;
+  return lanes / std::gcd(lanes, V);
 }
 
 std::chrono::steady_clock::time_point wall_deadline(std::chrono::steady_clock::time_point start,

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <iostream>
@@ -73,31 +74,67 @@ io::Results make_skeleton(const study::Study& s, const Shard& shard) {
   return r;
 }
 
-SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt) {
-  auto metric_idx = selected_metrics(s);
-  std::vector<bool> keep(s.sample_count(), false);
-  for (const auto k : s.outputs.trajectory_samples)
-    if (k < keep.size()) keep[k] = true;
-  auto scratch = std::make_shared<tbb::enumerable_thread_specific<SampleScratch>>();
-  return [&s, interrupt, metric_idx = std::move(metric_idx), keep = std::move(keep),
-          scratch](std::uint64_t k) -> std::optional<io::SampleRows> {
+namespace {
+
+// What sample_function and group_function share: the study, the options of each sample, and
+// what is done to a sample's rows on the flying thread.
+struct Flyer {
+  const study::Study& s;
+  const std::atomic<bool>* interrupt;
+  std::vector<std::size_t> metric_idx;
+  std::vector<bool> keep;
+  tbb::enumerable_thread_specific<SampleScratch> scratch;
+
+  Flyer(const study::Study& st, const std::atomic<bool>* stop)
+      : s(st), interrupt(stop), metric_idx(selected_metrics(st)), keep(st.sample_count(), false) {
+    for (const auto k : s.outputs.trajectory_samples)
+      if (k < keep.size()) keep[k] = true;
+  }
+  SampleOptions options(std::uint64_t k) const {
     SampleOptions so;
     so.keep_trajectories = keep[k];
     so.decimation = s.outputs.trajectory_decimation;
     so.run_time_limit_s = s.outputs.run_time_limit_s;
     so.interrupt = interrupt;
-    auto rows = fly_sample(s, k, so, scratch->local());
-    if (rows) {
-      for (auto& run : rows->runs) {
-        std::vector<double> sel;
-        for (const auto m : metric_idx) sel.push_back(run.metrics[m]);
-        run.metrics = std::move(sel);
-      }
-      // Hashed here, on the flying thread (or rank), not by the one writer (docs/cluster.md).
-      rows->checksum = io::sample_checksum(*rows);
+    return so;
+  }
+  void finish(io::SampleRows& rows) const {
+    for (auto& run : rows.runs) {
+      std::vector<double> sel;
+      for (const auto m : metric_idx) sel.push_back(run.metrics[m]);
+      run.metrics = std::move(sel);
     }
+    // Hashed here, on the flying thread (or rank), not by the one writer (docs/cluster.md).
+    rows.checksum = io::sample_checksum(rows);
+  }
+};
+
+}  // namespace
+
+SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt) {
+  auto f = std::make_shared<Flyer>(s, interrupt);
+  return [f](std::uint64_t k) -> std::optional<io::SampleRows> {
+    auto rows = fly_sample(f->s, k, f->options(k), f->scratch.local());
+    if (rows) f->finish(*rows);
     return rows;
   };
+}
+
+GroupFunction group_function(const study::Study& s, const std::atomic<bool>* interrupt) {
+  auto f = std::make_shared<Flyer>(s, interrupt);
+  return [f](std::span<const std::uint64_t> samples) {
+    std::vector<SampleOptions> so;
+    for (const auto k : samples) so.push_back(f->options(k));
+    auto rows = fly_samples(f->s, samples, so, f->scratch.local());
+    for (auto& r : rows)
+      if (r) f->finish(*r);
+    return rows;
+  };
+}
+
+void set_grouping(BatchOptions& bo, const study::Study& s, const std::atomic<bool>* interrupt) {
+  bo.group = samples_per_batch(s, flight::simd_level());
+  if (bo.group > 1) bo.fly_group = group_function(s, interrupt);
 }
 
 // Refuses an output path that cannot work before anything flies: empty, a directory, a name
@@ -220,6 +257,7 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
   bo.flush_samples = o.flush_samples;
   bo.flush_seconds = o.flush_seconds;
   bo.interrupt = o.interrupt;
+  set_grouping(bo, s, o.interrupt);
   Progress progress(o.progress, todo.size() * s.variants.size(), log);
   const auto write_failed = [&](const std::exception& e) {
     return std::runtime_error("cannot write results: " + std::string(e.what()) +

@@ -255,6 +255,88 @@ TEST(Lockstep, AConfigurationErrorFailsEveryRunAsAlone) {
   }
 }
 
+// Several configurations (the samples of a study) in one call: their runs share batches (lanes
+// of different vehicles, winds and turbulence streams side by side), a configuration that does
+// not fit the batch (another control rate) ends it early, one that cannot be flown fails alone
+// and a dopri5 one flies one by one; every run equals flight::fly alone.
+TEST(Lockstep, GroupsOfSeveralConfigurationsShareBatchesAndEachRunFliesAsAlone) {
+  struct GroupSpec {
+    FlightConfig cfg;
+    std::vector<RunSpec> runs;
+    random::Stream stream;
+  };
+  const auto factors = all_factor_sets();
+  std::vector<GroupSpec> gs;
+  for (int g = 0; g < 7; ++g) {
+    FlightConfig cfg = short_turbulent(1.5);
+    cfg.vehicle.mass *= 1.0 + 0.05 * g;
+    cfg.vehicle.inertia.Iyy *= 1.0 + 0.1 * g;
+    cfg.wind.direction = 0.5 * g;
+    cfg.wind.profile_exponent = 0.1 + 0.03 * g;
+    cfg.wind.gusts[0].peak = 1.0 + 0.4 * g;
+    cfg.wind.turbulence.w20 = 5.0 + g;
+    std::vector<RunSpec> runs;
+    for (int i = 0; i < 1 + g % 3; ++i)
+      runs.push_back({factors[(5 * g + 3 * i) % 32], {}, -1, true});
+    gs.push_back({cfg, runs, random::Stream(40 + g, g, random::Purpose::turbulence)});
+  }
+  gs[1].runs[1].limits.max_distance = 0.3;  // fails on the climb beside other samples' lanes
+  gs[5].runs[0].throw_at = 300;             // a reference whose observer throws
+  gs[3].cfg.controller.rate_hz = 50.0;      // another control instant: its own batch
+  gs[4].cfg.controller.rate_hz = 300.0;     // cannot be flown: every run fails, the rest fly
+  gs[6].cfg.integrator.kind = IntegratorKind::dopri5;  // one by one
+
+  std::vector<std::vector<Throwing>> scalar_rec(gs.size());
+  std::vector<std::vector<Outcome>> scalar_out(gs.size());
+  for (std::size_t g = 0; g < gs.size(); ++g) {
+    scalar_rec[g].reserve(gs[g].runs.size());
+    for (const RunSpec& sp : gs[g].runs) {
+      scalar_rec[g].emplace_back(sp.reads_wind, sp.throw_at);
+      random::Stream rng = gs[g].stream;
+      Observer* obs[] = {&scalar_rec[g].back()};
+      scalar_out[g].push_back(fly(gs[g].cfg, sp.factors, &rng, obs, sp.limits));
+    }
+  }
+  EXPECT_EQ(scalar_out[1][1].status, Status::diverged);
+  EXPECT_EQ(scalar_out[4][0].status, Status::error);
+  EXPECT_EQ(scalar_out[5][0].status, Status::error);
+  for (const Simd level : levels()) {
+    for (const int lanes : {2, 4, 8}) {
+      std::vector<std::vector<Throwing>> rec(gs.size());
+      std::vector<std::vector<Observer*>> obs(gs.size());
+      std::vector<std::vector<LockstepRun>> runs(gs.size());
+      std::vector<LockstepGroup> groups;
+      for (std::size_t g = 0; g < gs.size(); ++g) {
+        rec[g].reserve(gs[g].runs.size());
+        obs[g].resize(gs[g].runs.size());
+        for (std::size_t i = 0; i < gs[g].runs.size(); ++i) {
+          const RunSpec& sp = gs[g].runs[i];
+          rec[g].emplace_back(sp.reads_wind, sp.throw_at);
+          obs[g][i] = &rec[g][i];
+          runs[g].push_back({sp.factors, std::span<Observer* const>(&obs[g][i], 1), sp.limits});
+        }
+        groups.push_back({&gs[g].cfg, runs[g], &gs[g].stream});
+      }
+      const auto out = fly_lockstep(groups, level, lanes);
+      ASSERT_EQ(out.size(), gs.size());
+      int shared = 0;  // runs whose batch held runs of another group
+      for (std::size_t g = 0; g < gs.size(); ++g) {
+        ASSERT_EQ(out[g].size(), gs[g].runs.size());
+        for (std::size_t i = 0; i < out[g].size(); ++i) {
+          expect_same_run(scalar_rec[g][i], scalar_out[g][i], rec[g][i], out[g][i],
+                          std::string(simd_name(level)) + " x" + std::to_string(lanes) +
+                              ", group " + std::to_string(g) + ", run " + std::to_string(i));
+          if (::testing::Test::HasFatalFailure()) return;
+          shared += out[g][i].batch_runs > static_cast<int>(out[g].size()) ? 1 : 0;
+        }
+      }
+      EXPECT_GT(shared, 0) << simd_name(level) << " x" << lanes;
+      EXPECT_EQ(out[3][0].batch_runs, 1);  // alone: no other group fits its control rate
+      EXPECT_EQ(out[6][0].batch_runs, 1);  // dopri5
+    }
+  }
+}
+
 TEST(Lockstep, SimdLevelsParseAndTheChosenOneRuns) {
   EXPECT_EQ(parse_simd("scalar"), Simd::scalar);
   EXPECT_EQ(parse_simd("avx512"), Simd::avx512);

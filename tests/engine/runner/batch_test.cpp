@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -58,13 +59,32 @@ std::optional<io::SampleRows> fake_sample(std::uint64_t k) {
   return s;
 }
 
-io::Results run_all(const fs::path& out, int threads, std::size_t flush) {
+// Groups of samples (BatchOptions::fly_group): what each task got, for the checks below.
+struct GroupLog {
+  std::mutex mutex;
+  std::vector<std::vector<std::uint64_t>> tasks;
+};
+
+io::Results run_all(const fs::path& out, int threads, std::size_t flush, std::size_t group = 1,
+                    GroupLog* log = nullptr) {
   auto file = io::PartialFile::create(fs::path(out.string() + ".partial"), skeleton());
   std::vector<std::uint64_t> samples;
   for (std::uint64_t k = 0; k < kSamples; ++k) samples.push_back(k);
   BatchOptions o;
   o.threads = threads;
   o.flush_samples = flush;
+  if (group > 1) {
+    o.group = group;
+    o.fly_group = [log](std::span<const std::uint64_t> ks) {
+      {
+        std::lock_guard lock(log->mutex);
+        log->tasks.emplace_back(ks.begin(), ks.end());
+      }
+      std::vector<std::optional<io::SampleRows>> rows;
+      for (const auto k : ks) rows.push_back(fake_sample(k));
+      return rows;
+    };
+  }
   const auto summary = run_batch(
       samples, fake_sample, [&](std::span<const io::SampleRows> b) { file.write(b); }, o, nullptr);
   EXPECT_EQ(summary.samples_done, kSamples);
@@ -80,6 +100,32 @@ TEST(Batch, OneAndTwoThreadsGiveIdenticalDatasets) {
   const auto b = run_all(scratch("t2.h5"), 2, 3);
   EXPECT_TRUE(io::differences(a, b).empty()) << ::testing::PrintToString(io::differences(a, b));
   for (auto d : a.done) EXPECT_EQ(d, 1);
+}
+
+// Tasks of several consecutive samples (the lockstep batches of several samples) give what one
+// sample per task gives; each sample is flown once, in a task of at most `group` samples, and no
+// larger than a thread's share of the list.
+TEST(Batch, GroupsOfSamplesGiveWhatOneByOneGives) {
+  const auto one = run_all(scratch("g1.h5"), 2, 4);
+  for (const std::size_t group : {3u, 8u, 64u}) {
+    GroupLog log;
+    const auto grouped = run_all(scratch("g" + std::to_string(group) + ".h5"), 2, 4, group, &log);
+    EXPECT_TRUE(io::differences(one, grouped).empty()) << group;
+    std::vector<int> seen(kSamples, 0);
+    const std::size_t cap = std::min<std::size_t>(group, kSamples / 2);  // 2 threads
+    for (const auto& t : log.tasks) {
+      ASSERT_FALSE(t.empty());
+      EXPECT_LE(t.size(), cap) << group;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        ++seen[t[i]];
+        if (i > 0) {
+          EXPECT_EQ(t[i], t[i - 1] + 1) << "consecutive samples";
+        }
+      }
+    }
+    for (const int n : seen) EXPECT_EQ(n, 1) << group;
+    EXPECT_EQ(log.tasks.size(), (kSamples + cap - 1) / cap) << group;
+  }
 }
 
 TEST(Batch, InterruptFlushesWhatIsDoneAndResumeCompletesIdentically) {

@@ -11,6 +11,7 @@
 
 #include "quadmc/flight/lockstep.hpp"
 #include "quadmc/runner/sample_flight.hpp"
+#include "quadmc/runner/study_runner.hpp"
 #include "quadmc/study/study.hpp"
 
 namespace quadmc::runner {
@@ -96,6 +97,104 @@ TEST(SampleFlightLockstep, EveryShippedStudyEqualsTheScalarPathOnEveryInstructio
     }
   }
   EXPECT_GE(studies, 6);
+}
+
+// Several samples flown at once share batches (a sample of 2, 3 or 4 variants leaves lanes
+// free): each sample's rows equal the scalar path's, however many samples fly together and
+// at every instruction set; a sample selecting no variant, or one variant, fits in too.
+TEST(SampleFlightLockstep, SeveralSamplesAtOnceEqualTheScalarPathOnEveryShippedStudy) {
+  int studies = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(QUADMC_SOURCE_DIR) / "studies")) {
+    if (entry.path().extension() != ".json") continue;
+    const study::Study s = shortened(entry.path());
+    ++studies;
+    std::vector<std::uint64_t> ks;
+    for (std::uint64_t k = 0; k < std::min<std::uint64_t>(s.sample_count(), 5); ++k)
+      ks.push_back(s.sample_count() - 1 - k);  // the last ones, in reverse
+    std::vector<SampleOptions> opts(ks.size());
+    for (std::size_t j = 0; j < ks.size(); ++j) {
+      opts[j].keep_trajectories = j % 2 == 0;
+      opts[j].decimation = 7;
+      opts[j].run_time_limit_s = 1e6;
+    }
+    const std::size_t V = s.variants.size();
+    if (ks.size() > 2) opts[1].variants.assign(V, false);  // nothing to fly
+    if (ks.size() > 3 && V > 1) {                          // one variant (and so the reference)
+      opts[3].variants.assign(V, false);
+      opts[3].variants[(s.reference_variant + 1) % V] = true;
+    }
+    std::vector<io::SampleRows> scalar;
+    for (std::size_t j = 0; j < ks.size(); ++j) {
+      SampleOptions o = opts[j];
+      o.simd = flight::Simd::scalar;
+      SampleScratch scratch;
+      scalar.push_back(*fly_sample(s, ks[j], o, scratch));
+    }
+    for (const flight::Simd level :
+         {flight::Simd::sse2, flight::Simd::avx2, flight::Simd::avx512}) {
+      if (!flight::simd_supported(level)) continue;
+      for (auto& o : opts) o.simd = level;
+      SampleScratch scratch;
+      const auto rows = fly_samples(s, ks, opts, scratch);
+      ASSERT_EQ(rows.size(), ks.size());
+      for (std::size_t j = 0; j < ks.size(); ++j) {
+        ASSERT_TRUE(rows[j].has_value());
+        EXPECT_EQ(rows[j]->sample, ks[j]);
+        expect_same_rows(scalar[j], *rows[j],
+                         entry.path().stem().string() + " sample " + std::to_string(ks[j]) +
+                             " of " + std::to_string(ks.size()) + " at once, " +
+                             flight::simd_name(level));
+      }
+    }
+  }
+  EXPECT_GE(studies, 6);
+}
+
+TEST(SampleFlightLockstep, SamplesPerBatchFillWholeBatches) {
+  study::Study s = shortened(fs::path(QUADMC_SOURCE_DIR) / "studies/sensitivity.json");
+  ASSERT_EQ(s.variants.size(), 2u);
+  EXPECT_EQ(samples_per_batch(s, flight::Simd::scalar), 1u);
+  EXPECT_EQ(samples_per_batch(s, flight::Simd::sse2), 1u);  // 2 lanes, 2 variants
+  const bool y = flight::simd_supported(flight::Simd::avx2);
+  EXPECT_EQ(samples_per_batch(s, flight::Simd::avx2), y ? 2u : 1u);
+  const bool z = flight::simd_supported(flight::Simd::avx512);  // else flown one by one
+  EXPECT_EQ(samples_per_batch(s, flight::Simd::avx512), z ? 4u : 1u);
+  s.variants.resize(1);
+  EXPECT_EQ(samples_per_batch(s, flight::Simd::avx2), y ? 4u : 1u);
+  EXPECT_EQ(samples_per_batch(s, flight::Simd::avx512), z ? 8u : 1u);
+  s.base.integrator.kind = IntegratorKind::dopri5;  // flown one by one
+  EXPECT_EQ(samples_per_batch(s, flight::Simd::avx512), 1u);
+  const study::Study fa = shortened(fs::path(QUADMC_SOURCE_DIR) / "studies/factor-ablation.json");
+  EXPECT_EQ(samples_per_batch(fa, flight::Simd::avx512), 1u);  // 16 variants fill 2 batches
+  const study::Study w = shortened(fs::path(QUADMC_SOURCE_DIR) / "studies/wind-sweep.json");
+  ASSERT_EQ(w.variants.size(), 3u);
+  EXPECT_EQ(samples_per_batch(w, flight::Simd::avx2), y ? 4u : 1u);  // 12 runs: 3 batches
+}
+
+// The runner's grouping end to end: wind-sweep (60 samples of 3 variants, so on 4 or 8 lanes
+// whole batches hold runs of several samples) through run_study on two threads equals the scalar
+// path on one thread in every dataset.
+TEST(SampleFlightLockstep, RunStudyWithSamplesSharingBatchesEqualsTheScalarPath) {
+  const study::Study s = shortened(fs::path(QUADMC_SOURCE_DIR) / "studies/wind-sweep.json");
+  const fs::path dir = fs::path(QUADMC_BINARY_DIR) / "test-scratch" / "grouped";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const flight::Simd level = flight::simd_level();
+  const auto run = [&](const std::string& name, flight::Simd simd, int threads) {
+    flight::set_simd_level(simd);
+    RunOptions o;
+    o.output = dir / name;
+    o.threads = threads;
+    o.progress = ProgressMode::none;
+    const RunReport r = run_study(s, o);
+    flight::set_simd_level(level);
+    EXPECT_EQ(r.runs_done, s.sample_count() * s.variants.size());
+    return io::read_results(o.output);
+  };
+  const io::Results scalar = run("scalar.h5", flight::Simd::scalar, 1);
+  const io::Results grouped = run("grouped.h5", level, 2);
+  const auto d = io::differences(scalar, grouped);
+  EXPECT_TRUE(d.empty()) << ::testing::PrintToString(d);
 }
 
 TEST(SampleFlightLockstep, TwoThreadsGiveWhatOneGives) {

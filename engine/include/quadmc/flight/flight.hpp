@@ -49,6 +49,7 @@ struct Outcome {
   double end_time = 0.0;  // s: scenario end, or the time the flight failed
   long steps = 0;         // integrator steps taken
   std::string message;    // empty when ok
+  int batch_runs = 1;     // runs flown in lockstep with this one, itself included (fly: 1)
 };
 
 class Observer {

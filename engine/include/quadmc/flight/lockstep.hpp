@@ -5,10 +5,12 @@
 // own factors, observers, limits and status; a run that fails stops being observed and its lane
 // is reset to a resting state, the others go on.
 //
-// Every run's outcome and every sample its observers see equal, bit for bit, what flight::fly
-// gives for that run alone with a fresh copy of the same turbulence stream, whatever its lane,
-// the batch width, the instruction set and the other runs (tests/engine/flight/lockstep_test.cpp).
-// Only the RK4 integrator is batched; dopri5 runs are flown one by one with flight::fly.
+// Runs of several configurations (the samples of a study) may share a batch, each lane with its
+// own configuration values. Every run's outcome and every sample its observers see equal, bit for
+// bit, what flight::fly gives for that run alone with a fresh copy of the same turbulence stream,
+// whatever its lane, the batch width, the instruction set and the other runs
+// (tests/engine/flight/lockstep_test.cpp). Only the RK4 integrator is batched; dopri5 runs are
+// flown one by one with flight::fly.
 
 #include <span>
 #include <string>
@@ -54,5 +56,22 @@ struct LockstepRun {
 std::vector<Outcome> fly_lockstep(const FlightConfig& cfg, std::span<const LockstepRun> runs,
                                   const random::Stream* turbulence, Simd simd = simd_level(),
                                   int lanes = 0);
+
+// The runs of one configuration (a sample of a study), flown as fly_lockstep flies them.
+struct LockstepGroup {
+  const FlightConfig* cfg = nullptr;
+  std::span<const LockstepRun> runs;
+  const random::Stream* turbulence = nullptr;
+};
+
+// Fly several groups, their runs packed into batches in order (group by group, each group's runs
+// in their order), so that a batch holds runs of several groups when a group has fewer runs than
+// lanes. Runs of two groups share a batch only when their step size, step count, control rate,
+// motor model and turbulence switch agree; otherwise the batch ends early. Each run equals, bit
+// for bit, what fly_lockstep and flight::fly give it alone. A group whose configuration cannot
+// be flown gets errors, the others fly. Never throws; outcomes[g][i] is run i of group g, and
+// Outcome::batch_runs says how many runs its batch held.
+std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> groups,
+                                               Simd simd = simd_level(), int lanes = 0);
 
 }  // namespace quadmc::flight

@@ -22,12 +22,20 @@ namespace quadmc::runner {
 // Flies one sample; std::nullopt when it was interrupted (the sample is then not written).
 using SampleFunction = std::function<std::optional<io::SampleRows>(std::uint64_t sample)>;
 using Sink = std::function<void(std::span<const io::SampleRows>)>;
+// Flies several samples at once (their runs sharing lockstep batches); one entry per sample,
+// std::nullopt for one that was interrupted.
+using GroupFunction = std::function<std::vector<std::optional<io::SampleRows>>(
+    std::span<const std::uint64_t> samples)>;
 
 struct BatchOptions {
   int threads = 0;                               // 0: all hardware threads
   std::size_t flush_samples = 64;                // flush after this many finished samples ...
   double flush_seconds = 5.0;                    // ... or this long after the previous flush
   const std::atomic<bool>* interrupt = nullptr;  // set (e.g. by SIGINT): stop starting samples
+  // When set, tasks of `group` consecutive samples of the list are flown by fly_group instead
+  // of one by one by the SampleFunction (the results are the same bit for bit).
+  GroupFunction fly_group;
+  std::size_t group = 1;
 };
 
 struct BatchSummary {

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "quadmc/flight/lockstep.hpp"
@@ -49,9 +50,10 @@ struct SampleOptions {
   std::optional<flight::Simd> simd;
 };
 
-// Per-thread scratch reused across samples (the reference's track, preallocated).
+// Per-thread scratch reused across samples (the references' tracks, one per sample flown at
+// once, preallocated).
 struct SampleScratch {
-  ReferenceTrack reference;
+  std::vector<ReferenceTrack> references;
 };
 
 // When a flight started at `start` with a wall-time limit of `limit_s` seconds must stop: the
@@ -62,5 +64,18 @@ std::chrono::steady_clock::time_point wall_deadline(std::chrono::steady_clock::t
 // Rows of one sample: a run not selected by `options.variants` keeps status kStatusNotRun.
 std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sample,
                                          const SampleOptions& options, SampleScratch& scratch);
+
+// Rows of several samples flown together, options[i] for samples[i] (the flight path and the
+// interrupt are options[0]'s): their runs share lockstep batches when a sample has fewer runs
+// than lanes (flight::fly_lockstep of several groups), and each sample's rows equal, bit for bit,
+// what fly_sample gives it alone. Interrupted: every entry std::nullopt.
+std::vector<std::optional<io::SampleRows>> fly_samples(const study::Study& s,
+                                                       std::span<const std::uint64_t> samples,
+                                                       std::span<const SampleOptions> options,
+                                                       SampleScratch& scratch);
+
+// How many samples of `s` fill whole batches at `simd`: lanes / gcd(lanes, variants) (1 when
+// the study's runs are not batched, or a sample fills its batches alone).
+std::size_t samples_per_batch(const study::Study& s, flight::Simd simd);
 
 }  // namespace quadmc::runner

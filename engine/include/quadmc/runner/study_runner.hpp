@@ -52,6 +52,11 @@ std::vector<std::size_t> selected_metrics(const study::Study& s);
 // The study's per-sample function as run_study flies it (kept trajectories, selected metrics, time
 // limit), with its own per-thread scratch: MPI worker ranks fly their samples with it.
 SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt);
+// Several consecutive samples at once (fly_samples), rows as sample_function gives them.
+GroupFunction group_function(const study::Study& s, const std::atomic<bool>* interrupt);
+// Has run_batch fly the samples of `s` in groups that fill whole lockstep batches on this
+// process's flight path (samples_per_batch).
+void set_grouping(BatchOptions& bo, const study::Study& s, const std::atomic<bool>* interrupt);
 
 // Throws std::runtime_error (existing output without --force, a partial file of another study,
 // ...) before any flight starts.

@@ -16,39 +16,43 @@ double scalar_pow(double a, double b) {
 
 }  // namespace
 
-lockstep::Consts lockstep::consts_of(const FlightConfig& cfg, const model::Plant& plant) {
+void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::Plant& plant) {
   const Vehicle& v = cfg.vehicle;
   const Motor& m = cfg.motor;
-  lockstep::Consts k{};
-  k.mass = v.mass;
-  k.gravity = v.gravity;
-  k.thrust_coeff = v.thrust_coeff;
-  k.arm_thrust = v.thrust_coeff * v.arm_length;
-  k.drag_torque_coeff = v.drag_torque_coeff;
-  k.rotor_inertia = v.rotor_inertia;
-  k.inertia[0] = v.inertia.Ixx;
-  k.inertia[1] = v.inertia.Iyy;
-  k.inertia[2] = v.inertia.Izz;
-  for (int i = 0; i < 3; ++i) k.drag[i] = v.drag_coeff[i];
   k.ideal = m.model == MotorModel::ideal;
   k.feedforward = m.speed_feedforward;
-  k.back_emf = m.back_emf;
-  k.resistance = m.resistance;
-  k.torque_constant = m.torque_constant;
-  k.speed_kp = m.speed_kp;
-  k.speed_kd = m.speed_kd;
-  k.voltage_max = m.voltage_max;
-  k.kr = m.torque_constant / m.resistance;
-  k.bldc_den = v.rotor_inertia + k.kr * m.speed_kd;
-  k.ff_coeff = m.resistance * v.drag_torque_coeff;
-  k.pressure_coeff = cfg.wind.pressure_coeff;
-  const double r = v.body_radius;
-  k.area_base = v.fill_base * std::numbers::pi * r * r;
-  k.area_lateral = v.fill_lateral * std::numbers::pi * r * v.body_height;
-  for (int i = 0; i < 3; ++i) k.direction[i] = plant.wind.direction()[i];
-  k.profile_ref_altitude = cfg.wind.profile_ref_altitude;
-  k.profile_exponent = cfg.wind.profile_exponent;
   k.pow = &scalar_pow;
+  k.mass[l] = v.mass;
+  k.gravity[l] = v.gravity;
+  k.thrust_coeff[l] = v.thrust_coeff;
+  k.arm_thrust[l] = v.thrust_coeff * v.arm_length;
+  k.drag_torque_coeff[l] = v.drag_torque_coeff;
+  k.rotor_inertia[l] = v.rotor_inertia;
+  k.inertia[0][l] = v.inertia.Ixx;
+  k.inertia[1][l] = v.inertia.Iyy;
+  k.inertia[2][l] = v.inertia.Izz;
+  for (int i = 0; i < 3; ++i) k.drag[i][l] = v.drag_coeff[i];
+  k.back_emf[l] = m.back_emf;
+  k.resistance[l] = m.resistance;
+  k.torque_constant[l] = m.torque_constant;
+  k.speed_kp[l] = m.speed_kp;
+  k.speed_kd[l] = m.speed_kd;
+  k.voltage_max[l] = m.voltage_max;
+  k.kr[l] = m.torque_constant / m.resistance;
+  k.bldc_den[l] = v.rotor_inertia + k.kr[l] * m.speed_kd;
+  k.ff_coeff[l] = m.resistance * v.drag_torque_coeff;
+  k.pressure_coeff[l] = cfg.wind.pressure_coeff;
+  const double r = v.body_radius;
+  k.area_base[l] = v.fill_base * std::numbers::pi * r * r;
+  k.area_lateral[l] = v.fill_lateral * std::numbers::pi * r * v.body_height;
+  for (int i = 0; i < 3; ++i) k.direction[i][l] = plant.wind.direction()[i];
+  k.profile_ref_altitude[l] = cfg.wind.profile_ref_altitude;
+  k.profile_exponent[l] = cfg.wind.profile_exponent;
+}
+
+lockstep::Consts lockstep::consts_of(const FlightConfig& cfg, const model::Plant& plant) {
+  Consts k{};
+  for (int l = 0; l < kMaxLanes; ++l) set_lane(k, l, cfg, plant);
   return k;
 }
 

@@ -6,27 +6,34 @@
 
 namespace quadmc::flight::lockstep {
 
+// Most lanes a kernel has (AVX-512: 8 doubles).
+inline constexpr int kMaxLanes = 8;
+
 // What the right-hand side needs from the configuration, worked out once per batch in the order
-// the scalar model (engine/src/model) computes it.
+// the scalar model (engine/src/model) computes it. Every value has one entry per lane ([lane]),
+// so the lanes of a batch may fly different configurations (several samples); what changes the
+// kernel's branches (ideal, feedforward) is the same in every lane of a batch.
 struct Consts {
-  // Vehicle.
-  double mass, gravity, thrust_coeff, arm_thrust;  // arm_thrust = thrust_coeff * arm_length
-  double drag_torque_coeff, rotor_inertia;
-  double inertia[3];  // Ixx, Iyy, Izz
-  double drag[3];     // A_x, A_y, A_z
-  // Motor (bldc unless ideal).
-  bool ideal, feedforward;
-  double back_emf, resistance, torque_constant, speed_kp, speed_kd, voltage_max;
-  double kr;        // torque_constant / resistance
-  double bldc_den;  // rotor_inertia + kr * speed_kd
-  double ff_coeff;  // resistance * drag_torque_coeff
-  // Wind.
-  double pressure_coeff;
-  double area_base;     // fill_base * pi * r * r
-  double area_lateral;  // fill_lateral * pi * r * body_height
-  double direction[3];  // MeanWind::direction()
-  double profile_ref_altitude, profile_exponent;
+  bool ideal, feedforward;        // motor: ideal, or bldc with or without feed-forward
   double (*pow)(double, double);  // the scalar path's std::pow, called lane by lane
+  // Vehicle.
+  double mass[kMaxLanes], gravity[kMaxLanes], thrust_coeff[kMaxLanes];
+  double arm_thrust[kMaxLanes];  // thrust_coeff * arm_length
+  double drag_torque_coeff[kMaxLanes], rotor_inertia[kMaxLanes];
+  double inertia[3][kMaxLanes];  // Ixx, Iyy, Izz
+  double drag[3][kMaxLanes];     // A_x, A_y, A_z
+  // Motor (bldc unless ideal).
+  double back_emf[kMaxLanes], resistance[kMaxLanes], torque_constant[kMaxLanes];
+  double speed_kp[kMaxLanes], speed_kd[kMaxLanes], voltage_max[kMaxLanes];
+  double kr[kMaxLanes];        // torque_constant / resistance
+  double bldc_den[kMaxLanes];  // rotor_inertia + kr * speed_kd
+  double ff_coeff[kMaxLanes];  // resistance * drag_torque_coeff
+  // Wind.
+  double pressure_coeff[kMaxLanes];
+  double area_base[kMaxLanes];     // fill_base * pi * r * r
+  double area_lateral[kMaxLanes];  // fill_lateral * pi * r * body_height
+  double direction[3][kMaxLanes];  // MeanWind::direction()
+  double profile_ref_altitude[kMaxLanes], profile_exponent[kMaxLanes];
 };
 
 // State index order of model::StateVector; arrays are [index][lane], `lanes` doubles apart.
@@ -37,8 +44,8 @@ struct StepIO {
   const double* turbulence;  // [3][B] held turbulent wind, inertial
   const double* factors;     // [5][B] 0/1: centripetal, gyro, drag, wind, rotor_inertia
   const double* profile;     // [B] MeanWind::profile_factor at the state's altitude (first stage)
-  double t, h;
-  double gust[3];  // MeanWind::gust_speed at t, t + h/2, t + h
+  const double* gust;        // [3][B] MeanWind::gust_speed at t, t + h/2, t + h
+  double t, h;               // the same in every lane
 };
 
 using StepFn = void (*)(const Consts&, const StepIO&);

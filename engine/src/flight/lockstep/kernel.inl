@@ -12,7 +12,8 @@
 // No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
 // correctly rounded on every width; the only transcendental function here, the wind profile's
 // pow, is called lane by lane through Consts::pow (the scalar path's own libm call, never a
-// vector variant). Branches of the scalar code are selects.
+// vector variant). Branches of the scalar code are selects. Every configuration value is a lane
+// of its own (Consts), so lanes of different samples share a batch.
 //
 // Nothing from a shared header is instantiated here: a weak inline symbol built with AVX-512
 // could be picked by the linker for the baseline code. The lane type and every function live in
@@ -140,8 +141,8 @@ QL L<B> min1(const L<B>& a) {
 }
 // std::clamp(a, 0.0, hi): (a < 0) ? 0 : (hi < a) ? hi : a.
 template <int B>
-QL L<B> clamp0(const L<B>& a, double hi) {
-  return sel(lt(a, 0.0), 0.0, sel(lt(bc<B>(hi), a), hi, a));
+QL L<B> clamp0(const L<B>& a, const L<B>& hi) {
+  return sel(lt(a, 0.0), 0.0, sel(lt(hi, a), hi, a));
 }
 
 template <int B>
@@ -179,11 +180,61 @@ struct Lanes {
   L<B> x[17];
 };
 
-// model::derivative (dynamics.cpp) for B lanes; `gust` is MeanWind::gust_speed(t).
+// The lanes' constants (Consts, one value per lane), loaded once per step.
+template <int B>
+struct KL {
+  L<B> mass, gravity, thrust_coeff, arm_thrust, drag_torque_coeff, rotor_inertia;
+  L<B> inertia[3], drag[3];
+  L<B> back_emf, resistance, torque_constant, speed_kp, speed_kd, voltage_max, kr, bldc_den,
+      ff_coeff;
+  L<B> pressure_coeff, area_base, area_lateral, direction[3], profile_ref_altitude,
+      profile_exponent;
+};
+
+template <int B>
+QL void load(const double* p, L<B>& a) {
+  for (int i = 0; i < B; ++i) a.v[i] = p[i];
+}
+
+template <int B>
+QL KL<B> lanes_of(const Consts& k) {
+  KL<B> c;
+#define QL_LOAD(name) load(k.name, c.name)
+  QL_LOAD(mass);
+  QL_LOAD(gravity);
+  QL_LOAD(thrust_coeff);
+  QL_LOAD(arm_thrust);
+  QL_LOAD(drag_torque_coeff);
+  QL_LOAD(rotor_inertia);
+  for (int i = 0; i < 3; ++i) {
+    QL_LOAD(inertia[i]);
+    QL_LOAD(drag[i]);
+    QL_LOAD(direction[i]);
+  }
+  QL_LOAD(back_emf);
+  QL_LOAD(resistance);
+  QL_LOAD(torque_constant);
+  QL_LOAD(speed_kp);
+  QL_LOAD(speed_kd);
+  QL_LOAD(voltage_max);
+  QL_LOAD(kr);
+  QL_LOAD(bldc_den);
+  QL_LOAD(ff_coeff);
+  QL_LOAD(pressure_coeff);
+  QL_LOAD(area_base);
+  QL_LOAD(area_lateral);
+  QL_LOAD(profile_ref_altitude);
+  QL_LOAD(profile_exponent);
+#undef QL_LOAD
+  return c;
+}
+
+// model::derivative (dynamics.cpp) for B lanes; `gust` is every lane's MeanWind::gust_speed(t).
 // `profile_at`: the wind profile factor of every lane's altitude when known (else worked out).
 template <int B>
-QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& s, const L<B>* cmd,
-                   const L<B>* turb, const L<B>* profile_at, Lanes<B>& d) {
+QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& gust,
+                   const Lanes<B>& s, const L<B>* cmd, const L<B>* turb, const L<B>* profile_at,
+                   Lanes<B>& d) {
   const L<B>* x = s.x;
   const L<B>&C = f[0], &G = f[1], &D = f[2], &W = f[3], &Rr = f[4];
   const L<B>&qw = x[6], &qx = x[7], &qy = x[8], &qz = x[9];
@@ -203,25 +254,25 @@ QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& 
     const L<B>& wr = w[r];
     const L<B>& wc = cmd[r];
     const L<B> ff =
-        k.feedforward ? k.back_emf * wc + ((k.ff_coeff * wc) * wc) / k.torque_constant : bc<B>(0.0);
-    const L<B> u0 = ff + k.speed_kp * (wc - wr);
-    const L<B> drag = (k.drag_torque_coeff * wr) * abs(wr);
-    const L<B> wd = (k.kr * (u0 - k.back_emf * wr) - drag) / k.bldc_den;
-    const L<B> U = u0 - k.speed_kd * wd;
-    const M<B> in_range = ge(U, 0.0) & le(U, k.voltage_max);
-    const L<B> volt = sel(in_range, U, clamp0(U, k.voltage_max));
-    const L<B> amp = (volt - k.back_emf * wr) / k.resistance;
-    w_dot[r] = sel(in_range, wd, (k.torque_constant * amp - drag) / k.rotor_inertia);
+        k.feedforward ? c.back_emf * wc + ((c.ff_coeff * wc) * wc) / c.torque_constant : bc<B>(0.0);
+    const L<B> u0 = ff + c.speed_kp * (wc - wr);
+    const L<B> drag = (c.drag_torque_coeff * wr) * abs(wr);
+    const L<B> wd = (c.kr * (u0 - c.back_emf * wr) - drag) / c.bldc_den;
+    const L<B> U = u0 - c.speed_kd * wd;
+    const M<B> in_range = ge(U, 0.0) & le(U, c.voltage_max);
+    const L<B> volt = sel(in_range, U, clamp0(U, c.voltage_max));
+    const L<B> amp = (volt - c.back_emf * wr) / c.resistance;
+    w_dot[r] = sel(in_range, wd, (c.torque_constant * amp - drag) / c.rotor_inertia);
   }
 
   // Forces, body frame.
-  const double m = k.mass;
-  const double mg = -m * k.gravity;
+  const L<B>& m = c.mass;
+  const L<B> mg = -m * c.gravity;
   L<B> F_G[3];
   for (int i = 0; i < 3; ++i) F_G[i] = (R[0][i] * 0.0 + R[1][i] * mg) + R[2][i] * 0.0;
-  const L<B> thrust = k.thrust_coeff * (((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) + w[3] * w[3]);
+  const L<B> thrust = c.thrust_coeff * (((w[0] * w[0] + w[1] * w[1]) + w[2] * w[2]) + w[3] * w[3]);
   L<B> F_drag[3];
-  for (int i = 0; i < 3; ++i) F_drag[i] = -((k.drag[i] * abs(V[i])) * V[i]);
+  for (int i = 0; i < 3; ++i) F_drag[i] = -((c.drag[i] * abs(V[i])) * V[i]);
   // Ambient wind: gust * profile * e_w + turbulence; profile (y/y0)^p, 0 at y <= 0.
   L<B> profile;
   if (profile_at) {
@@ -229,19 +280,20 @@ QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& 
   } else {
     for (int i = 0; i < B; ++i) {
       const double y = x[1].v[i];
-      profile.v[i] = y <= 0.0 ? 0.0 : k.pow(y / k.profile_ref_altitude, k.profile_exponent);
+      profile.v[i] =
+          y <= 0.0 ? 0.0 : k.pow(y / c.profile_ref_altitude.v[i], c.profile_exponent.v[i]);
     }
   }
   const L<B> gp = gust * profile;
   L<B> vw[3];
-  for (int i = 0; i < 3; ++i) vw[i] = gp * k.direction[i] + turb[i];
+  for (int i = 0; i < 3; ++i) vw[i] = gp * c.direction[i] + turb[i];
   // wind_force_inertial with n = R e_y.
   const L<B> speed = sqrt((vw[0] * vw[0] + vw[1] * vw[1]) + vw[2] * vw[2]);
   const M<B> calm = eq(speed, 0.0);
   const L<B> e0 = vw[0] / speed, e1 = vw[1] / speed, e2 = vw[2] / speed;
-  const L<B> c = min1(abs((R[0][1] * e0 + R[1][1] * e1) + R[2][1] * e2));
-  const L<B> area = k.area_base * c + k.area_lateral * sqrt(1.0 - c * c);
-  const L<B> scale = (k.pressure_coeff * area) * speed;
+  const L<B> cw = min1(abs((R[0][1] * e0 + R[1][1] * e1) + R[2][1] * e2));
+  const L<B> area = c.area_base * cw + c.area_lateral * sqrt(1.0 - cw * cw);
+  const L<B> scale = (c.pressure_coeff * area) * speed;
   L<B> fw[3];
   for (int i = 0; i < 3; ++i) fw[i] = sel(calm, 0.0, scale * vw[i]);
   L<B> F[3];
@@ -255,11 +307,11 @@ QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& 
   const L<B> Wr = ((w[0] - w[1]) + w[2]) - w[3];
   const L<B> Wr_dot = ((w_dot[0] - w_dot[1]) + w_dot[2]) - w_dot[3];
   const L<B> s1 = w[0] * w[0], s2 = w[1] * w[1], s3 = w[2] * w[2], s4 = w[3] * w[3];
-  const L<B> rt[3] = {k.arm_thrust * (s4 - s2), k.drag_torque_coeff * (((s2 + s4) - s1) - s3),
-                      k.arm_thrust * (s3 - s1)};
-  const L<B> hr = k.rotor_inertia * Wr;
+  const L<B> rt[3] = {c.arm_thrust * (s4 - s2), c.drag_torque_coeff * (((s2 + s4) - s1) - s3),
+                      c.arm_thrust * (s3 - s1)};
+  const L<B> hr = c.rotor_inertia * Wr;
   const L<B> gy[3] = {hr * Om[2], bc<B>(0.0), (-hr) * Om[0]};
-  const L<B> ac[3] = {bc<B>(0.0), (-k.rotor_inertia) * Wr_dot, bc<B>(0.0)};
+  const L<B> ac[3] = {bc<B>(0.0), (-c.rotor_inertia) * Wr_dot, bc<B>(0.0)};
   L<B> Mt[3];
   for (int i = 0; i < 3; ++i) Mt[i] = (rt[i] + G * gy[i]) + Rr * ac[i];
 
@@ -275,17 +327,13 @@ QL void derivative(const Consts& k, const L<B>* f, double gust, const Lanes<B>& 
   const L<B> qc[3] = {qy * Om[2] - qz * Om[1], qz * Om[0] - qx * Om[2], qx * Om[1] - qy * Om[0]};
   dx[6] = -0.5 * ((qx * Om[0] + qy * Om[1]) + qz * Om[2]);
   for (int i = 0; i < 3; ++i) dx[7 + i] = 0.5 * (qw * Om[i] + qc[i]);
-  const L<B> IOm[3] = {k.inertia[0] * Om[0], k.inertia[1] * Om[1], k.inertia[2] * Om[2]};
+  const L<B> IOm[3] = {c.inertia[0] * Om[0], c.inertia[1] * Om[1], c.inertia[2] * Om[2]};
   const L<B> ci[3] = {Om[1] * IOm[2] - Om[2] * IOm[1], Om[2] * IOm[0] - Om[0] * IOm[2],
                       Om[0] * IOm[1] - Om[1] * IOm[0]};
-  for (int i = 0; i < 3; ++i) dx[10 + i] = (Mt[i] + C * (-ci[i])) / k.inertia[i];
+  for (int i = 0; i < 3; ++i) dx[10 + i] = (Mt[i] + C * (-ci[i])) / c.inertia[i];
   for (int r = 0; r < 4; ++r) dx[13 + r] = w_dot[r];
 }
 
-template <int B>
-QL void load(const double* p, L<B>& a) {
-  for (int i = 0; i < B; ++i) a.v[i] = p[i];
-}
 template <int B>
 QL void store(double* p, const L<B>& a) {
   for (int i = 0; i < B; ++i) p[i] = a.v[i];
@@ -296,21 +344,23 @@ QL void store(double* p, const L<B>& a) {
 template <int B>
 [[gnu::flatten]] void step(const Consts& k, const StepIO& io) {
   Lanes<B> x, k1, k2, k3, k4, tmp;
-  L<B> cmd[4], turb[3], f[5], profile;
+  L<B> cmd[4], turb[3], f[5], profile, gust[3];
+  const KL<B> c = lanes_of<B>(k);
   for (int i = 0; i < 17; ++i) load(io.x + i * B, x.x[i]);
   for (int i = 0; i < 4; ++i) load(io.command + i * B, cmd[i]);
   for (int i = 0; i < 3; ++i) load(io.turbulence + i * B, turb[i]);
   for (int i = 0; i < 5; ++i) load(io.factors + i * B, f[i]);
   load(io.profile, profile);
+  for (int i = 0; i < 3; ++i) load(io.gust + i * B, gust[i]);
   const double h = io.h;
   const double hh = 0.5 * h;
-  derivative(k, f, io.gust[0], x, cmd, turb, &profile, k1);
+  derivative(k, c, f, gust[0], x, cmd, turb, &profile, k1);
   for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + hh * k1.x[i];
-  derivative(k, f, io.gust[1], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k2);
+  derivative(k, c, f, gust[1], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k2);
   for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + hh * k2.x[i];
-  derivative(k, f, io.gust[1], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k3);
+  derivative(k, c, f, gust[1], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k3);
   for (int i = 0; i < 17; ++i) tmp.x[i] = x.x[i] + h * k3.x[i];
-  derivative(k, f, io.gust[2], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k4);
+  derivative(k, c, f, gust[2], tmp, cmd, turb, static_cast<const L<B>*>(nullptr), k4);
   const double h6 = h / 6.0;
   for (int i = 0; i < 17; ++i)
     x.x[i] = x.x[i] + h6 * (((k1.x[i] + 2.0 * k2.x[i]) + 2.0 * k3.x[i]) + k4.x[i]);

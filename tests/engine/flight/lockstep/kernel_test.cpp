@@ -51,11 +51,18 @@ Case random_case(std::mt19937_64& g, int kind) {
   return c;
 }
 
-void check(const FlightConfig& cfg, const std::string& what) {
-  const model::Plant plant(cfg);
-  const Consts k = consts_of(cfg, plant);
+// Lane l flies cfgs[l % cfgs.size()] (every configuration with the same motor model and
+// feed-forward switch, as a batch's lanes have).
+void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
+  std::vector<model::Plant> plants;
+  for (const auto& cfg : cfgs) plants.emplace_back(cfg);
+  Consts k{};
+  for (int l = 0; l < kMaxLanes; ++l) {
+    const std::size_t c = static_cast<std::size_t>(l) % cfgs.size();
+    set_lane(k, l, cfgs[c], plants[c]);
+  }
   std::mt19937_64 g(7);
-  const double h = cfg.integrator.dt;
+  const double h = cfgs[0].integrator.dt;
   for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
     if (!simd_supported(level)) continue;
     for (const int B : {1, 2, 4, 8}) {
@@ -65,8 +72,9 @@ void check(const FlightConfig& cfg, const std::string& what) {
         const double t = 0.37 * round;  // before, during and after the gusts
         Case c[8];
         alignas(64) double x[idx::size * 8], rot[9 * 8], cmd[4 * 8], turb[3 * 8], fac[5 * 8],
-            prof[8];
+            prof[8], gust[3 * 8];
         for (int l = 0; l < B; ++l) {
+          const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
           c[l] = random_case(g, round * 8 + l);
           for (int i = 0; i < idx::size; ++i) x[i * B + l] = c[l].x[i];
           for (int r = 0; r < 4; ++r) cmd[r * B + l] = c[l].u.rotor_speed_cmd[r];
@@ -75,19 +83,14 @@ void check(const FlightConfig& cfg, const std::string& what) {
           const bool on[5] = {f.centripetal, f.gyro, f.drag, f.wind, f.rotor_inertia};
           for (int i = 0; i < 5; ++i) fac[i * B + l] = on[i] ? 1.0 : 0.0;
           prof[l] = plant.wind.profile_factor(c[l].x[idx::position + 1]);
+          gust[0 * B + l] = plant.wind.gust_speed(t);
+          gust[1 * B + l] = plant.wind.gust_speed(t + 0.5 * h);
+          gust[2 * B + l] = plant.wind.gust_speed(t + h);
         }
-        const StepIO io{x,
-                        rot,
-                        cmd,
-                        turb,
-                        fac,
-                        prof,
-                        t,
-                        h,
-                        {plant.wind.gust_speed(t), plant.wind.gust_speed(t + 0.5 * h),
-                         plant.wind.gust_speed(t + h)}};
+        const StepIO io{x, rot, cmd, turb, fac, prof, gust, t, h};
         fn(k, io);
         for (int l = 0; l < B; ++l) {
+          const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
           const model::StateVector want = model::step(plant, c[l].f, t, c[l].x, c[l].u, h);
           const Eigen::Matrix3d R = model::rotation_of(want);
           const std::string where = what + ", " + simd_name(level) + " x" + std::to_string(B) +
@@ -103,6 +106,10 @@ void check(const FlightConfig& cfg, const std::string& what) {
       }
     }
   }
+}
+
+void check(const FlightConfig& cfg, const std::string& what) {
+  check(std::vector<FlightConfig>{cfg}, what);
 }
 
 TEST(LockstepKernel, OneStepEqualsModelStepOnRandomStates) {
@@ -121,6 +128,35 @@ TEST(LockstepKernel, MotorVariantsToo) {
   calm.wind.initial_speed = 0.0;
   calm.wind.gusts.clear();
   check(calm, "no mean wind");
+}
+
+// Lanes of different samples in one batch: every value the kernel reads differs from lane to
+// lane (vehicle, motor gains, wind direction, profile, gusts), and each lane still equals
+// model::step on its own configuration.
+TEST(LockstepKernel, LanesOfDifferentConfigurationsEachEqualTheirOwnModelStep) {
+  std::vector<FlightConfig> cfgs(5);
+  for (std::size_t i = 0; i < cfgs.size(); ++i) {
+    FlightConfig& c = cfgs[i];
+    const double s = 1.0 + 0.07 * static_cast<double>(i);
+    c.vehicle.mass *= s;
+    c.vehicle.inertia.Ixx *= s;
+    c.vehicle.inertia.Iyy /= s;
+    c.vehicle.inertia.Izz *= 1.0 + 0.5 * (s - 1.0);
+    c.vehicle.rotor_inertia *= 2.0 - s;
+    c.vehicle.drag_coeff[1] *= s * s;
+    c.vehicle.thrust_coeff *= 1.0 + 0.01 * static_cast<double>(i);
+    c.motor.speed_kp *= s;
+    c.motor.voltage_max *= 1.0 - 0.02 * static_cast<double>(i);
+    c.wind.direction = 0.6 * static_cast<double>(i);
+    c.wind.profile_exponent = 0.1 + 0.05 * static_cast<double>(i);
+    c.wind.profile_ref_altitude = s;
+    c.wind.pressure_coeff *= s;
+    c.wind.gusts[1].peak = 1.0 + static_cast<double>(i);
+    c.wind.gusts[0].start = 0.3 * static_cast<double>(i);
+  }
+  check(cfgs, "five configurations");
+  for (auto& c : cfgs) c.motor.model = MotorModel::ideal;
+  check(cfgs, "five configurations, ideal motors");
 }
 
 }  // namespace

@@ -1,0 +1,317 @@
+// One lockstep batch: the kernel steps every lane; what is not in the kernel (controller,
+// turbulence filter, ground contact, checks, the per-step sample, observers) runs lane by lane on
+// the scalar path's own code (sample.hpp), and what a configuration's lanes share (the gust
+// speed, the turbulence draws, the reference, the desired velocity) once per group and step.
+#include "batch.hpp"
+
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+#include "../sample.hpp"
+#include "consts.hpp"
+#include "quadmc/control/controller.hpp"
+#include "quadmc/flight/divergence.hpp"
+#include "quadmc/flight/ground.hpp"
+#include "quadmc/flight/scenario.hpp"
+#include "quadmc/model/motor.hpp"
+#include "quadmc/model/rotation.hpp"
+#include "quadmc/model/turbulence.hpp"
+#include "quadmc/model/wind.hpp"
+
+namespace quadmc::flight::lockstep {
+namespace {
+
+namespace idx = model::idx;
+
+std::string failure_message(const Verdict& v, double t) {
+  return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
+         " s";
+}
+
+std::string error_message(const char* what, double t) {
+  return std::string(what) + " (at t = " + std::to_string(t) + " s)";
+}
+
+// A group as one batch sees it: its own copy of the turbulence stream and what its lanes share
+// at the current step.
+struct Member {
+  const GroupPlan* plan = nullptr;
+  random::Stream rng{0, 0, random::Purpose::turbulence};
+  model::turbulence::State ts0;
+  double normals[model::turbulence::kNormalsPerStep] = {};
+  double gust[3] = {};  // MeanWind::gust_speed at t, t + h/2, t + h
+  control::Reference ref;
+  Eigen::Vector3d desired = Eigen::Vector3d::Zero();
+  int live = 0;  // lanes still flying
+};
+
+class Batch {
+ public:
+  Batch(std::span<const Slot> slots, StepFn fn, int B) : fn_(fn), B_(B) {
+    n_ = static_cast<int>(slots.size());
+    for (int l = 0; l < B_; ++l) {
+      const Slot& s = slots[l < n_ ? l : 0];  // a lane past the runs rests, like lane 0's
+      int m = 0;
+      while (m < members_ && member_[m].plan != s.plan) ++m;
+      if (m == members_) {
+        member_[members_].plan = s.plan;
+        if (s.plan->group->turbulence) member_[members_].rng = *s.plan->group->turbulence;
+        ++members_;
+      }
+      mem_[l] = m;
+      if (l < n_) {
+        run_[l] = &s.plan->group->runs[s.run];
+        out_[l] = &s.plan->out[s.run];
+      }
+    }
+  }
+
+  void fly();
+
+ private:
+  double& X(int i, int l) { return x_[i * B_ + l]; }
+  Member& mem(int l) { return member_[mem_[l]]; }
+  const GroupPlan& plan(int l) { return *member_[mem_[l]].plan; }
+  const FlightConfig& cfg(int l) { return *plan(l).group->cfg; }
+  void gather(int l) {
+    for (int i = 0; i < idx::size; ++i) xs_[l][i] = X(i, l);
+  }
+  void scatter(int l) {
+    for (int i = 0; i < idx::size; ++i) X(i, l) = xs_[l][i];
+  }
+  // The lane stops: no more observers, and its state rests (finite, whatever it was).
+  void stop(int l) {
+    alive_[l] = false;
+    --mem(l).live;
+    xs_[l] = model::initial_state();
+    scatter(l);
+    for (int r = 0; r < kRotors; ++r) cmd_[r * B_ + l] = 0.0;
+    for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = 0.0;
+  }
+  void fail(int l, const char* what, double t) {
+    out_[l]->status = Status::error;
+    out_[l]->end_time = t;
+    out_[l]->message = error_message(what, t);
+    stop(l);
+  }
+  template <class F>
+  void guarded(int l, double t, F&& f) {
+    try {
+      f();
+    } catch (const std::exception& e) {
+      fail(l, e.what(), t);
+    } catch (...) {
+      fail(l, "unknown exception", t);
+    }
+  }
+
+  StepFn fn_;
+  int B_, n_ = 0, members_ = 0;
+  Member member_[kMaxLanes];
+  int mem_[kMaxLanes] = {};
+  const LockstepRun* run_[kMaxLanes] = {};
+  Outcome* out_[kMaxLanes] = {};
+
+  Consts k_{};
+  alignas(64) double x_[idx::size * kMaxLanes] = {};
+  alignas(64) double rot_[9 * kMaxLanes] = {};
+  alignas(64) double cmd_[kRotors * kMaxLanes] = {};
+  alignas(64) double turb_[3 * kMaxLanes] = {};
+  alignas(64) double fac_[5 * kMaxLanes] = {};
+  alignas(64) double profile_[kMaxLanes] = {};
+  alignas(64) double gust_[3 * kMaxLanes] = {};
+  model::StateVector xs_[kMaxLanes];
+  Eigen::Matrix3d R_[kMaxLanes];
+  model::Inputs u_[kMaxLanes];
+  control::ControllerState cs_[kMaxLanes];
+  GroundState ground_[kMaxLanes];
+  model::turbulence::State ts_[kMaxLanes];
+  model::turbulence::AltitudeScales altitude_[kMaxLanes];
+  StepSample sample_[kMaxLanes];
+  bool with_wind_[kMaxLanes] = {};
+  bool alive_[kMaxLanes] = {};
+};
+
+void Batch::fly() {
+  const GroupPlan& shape = *member_[0].plan;  // every member fits it
+  const double dt = shape.dt;
+  const long ratio = shape.ratio, n_steps = shape.n_steps;
+  const bool turbulent = shape.turbulent, ideal = shape.ideal;
+  double t = 0.0;
+
+  for (int m = 0; m < members_; ++m)
+    if (turbulent) member_[m].ts0 = model::turbulence::stationary_start(member_[m].rng);
+  for (int l = 0; l < B_; ++l) {
+    set_lane(k_, l, cfg(l), *plan(l).plant);
+    xs_[l] = model::initial_state();
+    scatter(l);
+    R_[l] = model::rotation_of(xs_[l]);
+    ground_[l].rest_pose = xs_[l];
+    ts_[l] = mem(l).ts0;
+    alive_[l] = l < n_;
+    if (l >= n_) continue;
+    ++mem(l).live;
+    const Factors& f = run_[l]->factors;
+    fac_[0 * B_ + l] = f.centripetal ? 1.0 : 0.0;
+    fac_[1 * B_ + l] = f.gyro ? 1.0 : 0.0;
+    fac_[2 * B_ + l] = f.drag ? 1.0 : 0.0;
+    fac_[3 * B_ + l] = f.wind ? 1.0 : 0.0;
+    fac_[4 * B_ + l] = f.rotor_inertia ? 1.0 : 0.0;
+    for (const Observer* o : run_[l]->observers) with_wind_[l] = with_wind_[l] || o->reads_wind();
+    if (!run_[l]->observers.empty()) {
+      guarded(l, t, [&] {
+        detail::fill_sample(sample_[l], *plan(l).plant, with_wind_[l], t, xs_[l], R_[l], u_[l],
+                            desired_velocity(cfg(l).scenario, t));
+        for (Observer* o : run_[l]->observers) o->on_start(sample_[l]);
+      });
+    }
+  }
+
+  StepIO io{x_, rot_, cmd_, turb_, fac_, profile_, gust_, 0.0, dt};
+  for (long n = 0; n < n_steps; ++n) {
+    int live = 0;
+    for (int m = 0; m < members_; ++m) live += member_[m].live;
+    if (live == 0) break;
+    t = static_cast<double>(n) * dt;
+    if (n % ratio == 0) {
+      for (int m = 0; m < members_; ++m)
+        if (member_[m].live) member_[m].ref = reference(member_[m].plan->group->cfg->scenario, t);
+      for (int l = 0; l < n_; ++l) {
+        if (!alive_[l]) continue;
+        guarded(l, t, [&] {
+          const control::Update up =
+              control::update(plan(l).gains, cs_[l], detail::measure(xs_[l], R_[l]), mem(l).ref, t);
+          cs_[l] = up.state;
+          u_[l].rotor_speed_cmd = up.rotor_speed_cmd;
+          for (int r = 0; r < kRotors; ++r) cmd_[r * B_ + l] = up.rotor_speed_cmd[r];
+          if (ideal) {
+            model::follow_command(cfg(l).motor, u_[l].rotor_speed_cmd, xs_[l]);
+            for (int r = 0; r < kRotors; ++r)
+              X(idx::rotor_speed + r, l) = xs_[l][idx::rotor_speed + r];
+          }
+        });
+      }
+    }
+    // Each group's gust at the kernel's three stage times, and its turbulence draws (every lane
+    // of a group the same: common random numbers). A group with no lane left is skipped.
+    for (int m = 0; m < members_; ++m) {
+      Member& mb = member_[m];
+      if (!mb.live) continue;
+      const model::MeanWind& wind = mb.plan->plant->wind;
+      mb.gust[0] = wind.gust_speed(t);
+      mb.gust[1] = wind.gust_speed(t + 0.5 * dt);
+      mb.gust[2] = wind.gust_speed(t + dt);
+      if (turbulent) model::turbulence::draw_normals(mb.rng, mb.normals);
+    }
+    // The wind profile at the step's start, for the turbulence and the kernel's first stage.
+    for (int l = 0; l < B_; ++l) {
+      profile_[l] = plan(l).plant->wind.profile_factor(X(idx::position + 1, l));
+      for (int i = 0; i < 3; ++i) gust_[i * B_ + l] = mem(l).gust[i];
+    }
+    if (turbulent) {
+      for (int l = 0; l < n_; ++l) {
+        if (!alive_[l]) continue;
+        const model::Plant& p = *plan(l).plant;
+        const model::StateVector& x = xs_[l];
+        const double y = x[idx::position + 1];
+        // MeanWind::at(t, y), its profile factor worked out above.
+        const Eigen::Vector3d mean = (mem(l).gust[0] * profile_[l]) * p.wind.direction();
+        const Eigen::Vector3d v_rel = R_[l] * model::velocity_body(x) - mean;
+        const model::turbulence::Scales sc =
+            model::turbulence::scales(cfg(l).wind.turbulence, y, v_rel.norm(), altitude_[l]);
+        ts_[l] = model::turbulence::step(ts_[l], sc, dt, mem(l).normals);
+        u_[l].turbulence = model::turbulence::inertial(ts_[l], sc, p.wind.direction());
+        for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = u_[l].turbulence[i];
+      }
+    }
+
+    io.t = t;
+    fn_(k_, io);
+    t = static_cast<double>(n + 1) * dt;
+    for (int m = 0; m < members_; ++m)
+      if (member_[m].live)
+        member_[m].desired = desired_velocity(member_[m].plan->group->cfg->scenario, t);
+
+    for (int l = 0; l < n_; ++l) {
+      if (!alive_[l]) continue;
+      Outcome& out = *out_[l];
+      const LockstepRun& run = *run_[l];
+      out.steps = n + 1;
+      gather(l);
+      model::StateVector& x = xs_[l];
+      const Contact contact = apply_ground_contact(ground_[l], x);
+      if (contact == Contact::on_ground) {
+        scatter(l);
+        R_[l] = model::rotation_of(x);
+      } else {
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) R_[l](i, j) = rot_[(3 * i + j) * B_ + l];
+      }
+      Verdict verdict = check_divergence(x, R_[l], run.limits);
+      if (verdict.status == Status::ok && contact == Contact::touched_down) {
+        verdict = {Status::crashed, "altitude after lift-off [m]", x[idx::position + 1]};
+      }
+      out.end_time = t;
+      if (!run.observers.empty()) {
+        guarded(l, t, [&] {
+          detail::fill_sample(sample_[l], *plan(l).plant, with_wind_[l], t, x, R_[l], u_[l],
+                              mem(l).desired);
+          for (Observer* o : run.observers) o->on_step(sample_[l]);
+        });
+        if (!alive_[l]) continue;
+      }
+      if (verdict.status != Status::ok) {
+        out.status = verdict.status;
+        out.message = failure_message(verdict, t);
+        stop(l);
+        continue;
+      }
+      const Limits& lim = run.limits;
+      if (lim.should_stop && lim.check_every > 0 && (n + 1) % lim.check_every == 0 &&
+          lim.should_stop(lim.stop_ctx)) {
+        out.status = Status::timeout;
+        out.message = "stopped by the caller's limit at t = " + std::to_string(t) + " s";
+        stop(l);
+      }
+    }
+  }
+  for (int l = 0; l < n_; ++l) {
+    if (!alive_[l]) continue;
+    Outcome& out = *out_[l];
+    out.end_time = t;
+    // A vehicle still resting on the ground at the end flew nothing: not "ok".
+    if (out.status == Status::ok && ground_[l].on_ground) {
+      out.status = Status::grounded;
+      out.message =
+          "never left the ground in " + std::to_string(t) + " s (thrust never exceeded the weight)";
+    }
+  }
+}
+
+}  // namespace
+
+void plan_group(GroupPlan& p) {
+  const FlightConfig& cfg = *p.group->cfg;
+  try {
+    p.plant = std::make_unique<model::Plant>(cfg);
+    p.gains = control::resolve_gains(cfg.controller, cfg.vehicle);
+    p.ratio = control_ratio(cfg);
+    p.n_steps = scenario_steps(cfg);
+    p.dt = cfg.integrator.dt;
+    p.ideal = cfg.motor.model == MotorModel::ideal;
+    p.feedforward = cfg.motor.speed_feedforward;
+    p.turbulent = cfg.wind.turbulence.enabled;
+    if (p.turbulent && !p.group->turbulence)
+      throw std::invalid_argument("wind.turbulence.enabled but no turbulence stream was given");
+  } catch (const std::exception& e) {
+    p.error = error_message(e.what(), 0.0);
+  }
+}
+
+void fly_batch(std::span<const Slot> slots, StepFn fn, int B) {
+  auto batch = std::make_unique<Batch>(slots, fn, B);
+  batch->fly();
+}
+
+}  // namespace quadmc::flight::lockstep
