@@ -1,5 +1,6 @@
 #pragma once
-// The batch driver: runs a list of samples on a oneTBB arena (one task per sample) and hands the
+// The batch driver: runs a list of samples on a oneTBB arena (one task per sample, or per group
+// of consecutive samples flown together: BatchOptions::fly_group) and hands the
 // finished samples, in batches, to one sink on the calling thread -- the only thread that touches
 // HDF5 (Debian's HDF5 is not thread-safe). The sample function is injected, so the driver's
 // durability and determinism are testable without physics.
