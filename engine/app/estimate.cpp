@@ -101,10 +101,12 @@ Estimate estimate_resources(const study::Study& s, unsigned threads) {
   const double kept = static_cast<double>(s.outputs.trajectory_samples.size());
   const double traj_per_sample =
       V * (steps / s.outputs.trajectory_decimation + 2) * kSignalsPerStep * sizeof(double);
-  // Per thread: the reference's track and one sample's trajectories; plus the whole table.
-  e.memory_bytes =
-      e.threads * (steps * kReferenceStride * sizeof(double) + (kept > 0 ? traj_per_sample : 0.0)) +
-      runs * columns * sizeof(double) + 64e6;  // + the program itself
+  // Per thread: the references' tracks of the samples it flies at once (samples_per_batch) and
+  // one sample's trajectories; plus the whole table.
+  const double group = static_cast<double>(runner::samples_per_batch(s, flight::simd_level()));
+  e.memory_bytes = e.threads * (group * steps * kReferenceStride * sizeof(double) +
+                                (kept > 0 ? traj_per_sample : 0.0)) +
+                   runs * columns * sizeof(double) + 64e6;  // + the program itself
   e.trajectory_bytes = kept * traj_per_sample;
   e.disk_bytes = runs * columns * sizeof(double) + e.trajectory_bytes;
   e.memory_available = available_memory();
@@ -137,40 +139,47 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
   const double rate =
       std::max(1.0, static_cast<double>(outcome.steps)) / std::max(probe_wall, 1e-6);
 
-  // 2. Up to three samples through the runner's own path (metrics included), each cut so all of
-  //    their variants fit the rest of the budget.
+  // 2. Up to three samples through the runner's own path (metrics included, several samples
+  //    sharing lockstep batches as run groups them: the picks repeated to whole groups), each
+  //    cut so all of their variants fit the rest of the budget.
   std::vector<std::uint64_t> picks{0};
   const std::uint64_t n = s.sample_count();
   for (std::uint64_t k : {n / 2, n - 1})
     if (std::find(picks.begin(), picks.end(), k) == picks.end()) picks.push_back(k);
-  const double per_flight = 0.75 * budget_s / static_cast<double>(picks.size() * s.variants.size());
+  const std::size_t group = runner::samples_per_batch(s, flight::simd_level());
+  std::vector<std::uint64_t> flown;
+  while (flown.size() < picks.size() || flown.size() % group != 0)
+    flown.push_back(picks[flown.size() % picks.size()]);
+  const double per_flight = 0.75 * budget_s / static_cast<double>(flown.size() * s.variants.size());
+  bool duration_varied = false;
+  for (const auto& p : s.parameters)
+    duration_varied = duration_varied || p.pointer == "/scenario/duration";
   double sum = 0;
   int count = 0;
   double fraction = 0;
-  for (const auto k : picks) {
-    const FlightConfig full = study::config_for_sample(s, k);
+  if (!duration_varied) {  // else it cannot be cut: judge by the probe alone
+    const FlightConfig full = study::config_for_sample(s, 0);
     const double steps_full = full.scenario.duration / full.integrator.dt;
     const double steps_cut = std::clamp(std::floor(per_flight * rate), 1.0, std::floor(steps_full));
     study::Study t = s;
-    const double duration = steps_cut * full.integrator.dt;
-    t.base_json["scenario"]["duration"] = duration;
+    t.base_json["scenario"]["duration"] = steps_cut * full.integrator.dt;
     t.outputs.trajectory_samples.clear();
-    bool duration_varied = false;
-    for (const auto& p : s.parameters)
-      duration_varied = duration_varied || p.pointer == "/scenario/duration";
-    if (duration_varied) continue;  // cannot be cut: judge by the probe alone
-    runner::SampleOptions o;
+    std::vector<runner::SampleOptions> o(flown.size());
     // Bounded even if the rate probe misjudged; a lockstep batch flies its runs in one span.
-    o.run_time_limit_s = 4 * per_flight * flight::lockstep_lanes(full, flight::simd_level()) + 0.5;
+    for (auto& so : o)
+      so.run_time_limit_s =
+          4 * per_flight * flight::lockstep_lanes(full, flight::simd_level()) + 0.5;
     runner::SampleScratch scratch;
-    const auto rows = runner::fly_sample(t, k, o, scratch);
-    if (!rows) continue;
-    for (const auto& r : rows->runs) {
-      sum += r.wall_time_s * steps_full / steps_cut;
-      ++count;
+    const auto rows = runner::fly_samples(t, flown, o, scratch);
+    for (const auto& r : rows) {
+      if (!r) continue;
+      for (const auto& run : r->runs) {
+        sum += run.wall_time_s * steps_full / steps_cut;
+        ++count;
+      }
+      ++e.timed_samples;
     }
     fraction = steps_cut / steps_full;
-    ++e.timed_samples;
   }
   e.timed_fraction = fraction;
   e.per_run_s = count ? sum / count
