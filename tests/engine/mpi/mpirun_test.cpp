@@ -177,6 +177,30 @@ TEST(MpiRun, TwoAndThreeRanksWriteTheSingleMachineFile) {
   EXPECT_EQ(count(log, "wrote "), 1u) << log;
 }
 
+// Two variants: on 4 or 8 lanes the ranks fly groups of consecutive samples in shared lockstep
+// batches (runner::set_grouping); the file equals the scalar path's on one machine.
+TEST(MpiRun, SamplesSharingLockstepBatchesGiveTheScalarSingleMachineFile) {
+  const auto d = scratch_dir("grouped");
+  std::string text = slurp(tiny_with(d, 12));
+  const std::string key = "\"full_factorial\": [\"gyro\", \"wind\"]";
+  ASSERT_NE(text.find(key), std::string::npos);
+  text.replace(text.find(key), key.size(), "\"full_factorial\": [\"gyro\"]");
+  const fs::path study = d / "tiny12-two-variants.json";
+  std::ofstream(study) << text;
+  ASSERT_EQ(run_one({study.string(), "-o", (d / "one.h5").string(), "--progress", "none", "--simd",
+                     "scalar"},
+                    d / "log"),
+            0)
+      << slurp(d / "log");
+  ASSERT_EQ(
+      run_mpi(
+          2, {study.string(), "-o", (d / "n2.h5").string(), "--threads", "2", "--progress", "none"},
+          d / "log"),
+      0)
+      << slurp(d / "log");
+  expect_same(d / "one.h5", d / "n2.h5");
+}
+
 // Every sample's trajectories kept: the worker ranks write their side files themselves (rank 0
 // only checks they are there); the final file holds them all, as on one machine.
 TEST(MpiRun, TrajectoriesWrittenByWorkersEqualTheSingleMachineFile) {
