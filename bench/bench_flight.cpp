@@ -2,7 +2,8 @@
 // centripetal, drag, wind; BLDC motors; dt = 1 ms) end to end -- flight::fly with the runner's
 // metrics observer, as `quadmc run` flies each variant -- on 1 thread and on all threads, and the
 // ratio to a minimal hand-written loop of the same equations timed in the same run; and the
-// lockstep path (flight::fly_lockstep) on 1 thread at every instruction set the CPU runs. Medians
+// lockstep path (flight::fly_lockstep) on 1 thread at every instruction set the CPU runs, and
+// samples of 2 runs flown a batch each against sharing batches. Medians
 // of several repetitions. Not a test: numbers go to docs/performance.md.
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -110,6 +111,52 @@ Rate time_lockstep(const FlightConfig& cfg, const Factors& f, int flights, fligh
   return {flights / s, total / s, total / cpu};
 }
 
+// Samples of two runs each (the sensitivity study's shape), `samples` of them, each on its own
+// configuration (another wind direction) and stream, on 1 thread at `level`: flown a sample per
+// fly_lockstep call (lanes left empty, as before samples shared batches) or all in one call
+// (packed into whole batches).
+Rate time_samples(const Factors& f, int samples, flight::Simd level, bool shared) {
+  constexpr int kRuns = 2;
+  std::vector<FlightConfig> cfgs(samples);
+  std::vector<random::Stream> streams;
+  std::vector<runner::MetricsAccumulator> metrics;
+  metrics.reserve(samples * kRuns);
+  std::vector<flight::Observer*> obs(samples * kRuns);
+  std::vector<flight::LockstepRun> runs(samples * kRuns);
+  std::vector<flight::LockstepGroup> groups;
+  const Factors off{};
+  for (int k = 0; k < samples; ++k) {
+    cfgs[k].wind.direction = 0.3 * k;
+    streams.emplace_back(1, static_cast<std::uint64_t>(k), random::Purpose::turbulence);
+  }
+  for (int k = 0; k < samples; ++k) {
+    for (int i = 0; i < kRuns; ++i) {
+      const int j = k * kRuns + i;
+      metrics.emplace_back(cfgs[k], nullptr);
+      obs[j] = &metrics.back();
+      runs[j] = {i == 0 ? off : f, std::span<flight::Observer* const>(&obs[j], 1), {}};
+    }
+    groups.push_back(
+        {&cfgs[k], std::span<const flight::LockstepRun>(&runs[k * kRuns], kRuns), &streams[k]});
+  }
+  const double c0 = thread_cpu_seconds();
+  const auto t0 = Clock::now();
+  long total = 0;
+  const auto count = [&](const std::vector<std::vector<flight::Outcome>>& out) {
+    for (const auto& g : out)
+      for (const auto& o : g) total += o.steps;
+  };
+  if (shared) {
+    count(flight::fly_lockstep(groups, level));
+  } else {
+    for (const auto& g : groups)
+      count(flight::fly_lockstep(std::span<const flight::LockstepGroup>(&g, 1), level));
+  }
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu = thread_cpu_seconds() - c0;
+  return {samples * kRuns / s, total / s, total / cpu};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -172,6 +219,19 @@ int main(int argc, char** argv) {
     }
     lockstep.push_back({level, {median(f), median(st), median(c)}});
   }
+  // Samples of 2 runs at the widest level: a batch each against sharing batches.
+  const flight::Simd widest = lockstep.empty() ? flight::Simd::sse2 : lockstep.back().level;
+  const int samples = std::max(flight::simd_lanes(widest), std::max(1, flights / threads)) / 2 * 2;
+  Rate alone{}, shared{};
+  if (!lockstep.empty()) {
+    std::vector<double> a, b;
+    for (int r = 0; r < reps; ++r) {
+      a.push_back(time_samples(full, samples, widest, false).steps_per_s);
+      b.push_back(time_samples(full, samples, widest, true).steps_per_s);
+    }
+    alone.steps_per_s = median(a);
+    shared.steps_per_s = median(b);
+  }
   const Rate all = measure(threads, flights);
   const Rate bare = measure(1, std::max(1, flights / threads), Observe::none);
   const Rate null_obs = measure(1, std::max(1, flights / threads), Observe::null_observer);
@@ -188,6 +248,12 @@ int main(int argc, char** argv) {
         "loop %.2f, to the scalar engine %.2f\n",
         flight::simd_name(l.level), flight::simd_lanes(l.level), l.rate.steps_per_s,
         l.rate.flights_per_s, l.rate.steps_per_s / hand_rate, l.rate.steps_per_s / one.steps_per_s);
+  if (!lockstep.empty())
+    std::printf(
+        "samples of 2 runs, %s x%d:    %12.0f RK4 steps/s sharing batches, %.0f a batch each "
+        "(ratio %.2f)\n",
+        flight::simd_name(widest), flight::simd_lanes(widest), shared.steps_per_s,
+        alone.steps_per_s, shared.steps_per_s / alone.steps_per_s);
   std::printf(
       "engine, %d threads:             %12.0f RK4 steps/s  %8.2f flights/s  parallel "
       "efficiency %.1f %%\n",
