@@ -164,11 +164,10 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
     study::Study t = s;
     t.base_json["scenario"]["duration"] = steps_cut * full.integrator.dt;
     t.outputs.trajectory_samples.clear();
-    std::vector<runner::SampleOptions> o(flown.size());
+    runner::SampleOptions so;
     // Bounded even if the rate probe misjudged; a lockstep batch flies its runs in one span.
-    for (auto& so : o)
-      so.run_time_limit_s =
-          4 * per_flight * flight::lockstep_lanes(full, flight::simd_level()) + 0.5;
+    so.run_time_limit_s = 4 * per_flight * flight::lockstep_lanes(full, flight::simd_level()) + 0.5;
+    const std::vector<runner::SampleOptions> o(flown.size(), so);
     runner::SampleScratch scratch;
     const auto rows = runner::fly_samples(t, flown, o, scratch);
     for (const auto& r : rows) {

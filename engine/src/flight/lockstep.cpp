@@ -1,6 +1,5 @@
 #include "quadmc/flight/lockstep.hpp"
 
-#include <algorithm>
 #include <exception>
 #include <string>
 
@@ -11,8 +10,8 @@
 namespace quadmc::flight {
 namespace {
 
-// Observers hear of the end of their run (on_finish) once every batch is flown; an exception
-// there fails the run.
+// Observers hear of the end of their run (on_finish) once its batch is flown (or it failed
+// before one); an exception there fails the run.
 void finish(const LockstepRun& run, Outcome& o) {
   try {
     for (Observer* obs : run.observers) obs->on_finish(o);
@@ -33,19 +32,6 @@ void fly_one_by_one(const LockstepGroup& g, Outcome* out) {
     out[i] = fly(*g.cfg, g.runs[i].factors, g.turbulence ? &rng : nullptr, g.runs[i].observers,
                  g.runs[i].limits);
   }
-}
-
-void fly_slots(std::span<const lockstep::Slot> slots, lockstep::StepFn fn, int B) {
-  try {
-    lockstep::fly_batch(slots, fn, B);
-  } catch (const std::exception& e) {
-    for (const auto& s : slots) {
-      Outcome& o = s.plan->out[s.run];
-      o.status = Status::error;
-      o.message = std::string(e.what()) + " (at t = " + std::to_string(o.end_time) + " s)";
-    }
-  }
-  for (const auto& s : slots) s.plan->out[s.run].batch_runs = static_cast<int>(slots.size());
 }
 
 }  // namespace
@@ -69,31 +55,31 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
   std::vector<lockstep::Slot> slots;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     Outcome* o = out[g].data();
+    const std::span<const LockstepRun> runs = groups[g].runs;
     if (lockstep_lanes(*groups[g].cfg, simd) <= 1) {  // every kernel level has 2 lanes or more
       fly_one_by_one(groups[g], o);
       continue;
     }
+    const auto fail_all = [&](const std::string& why) {
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        o[i].status = Status::error;
+        o[i].message = why;
+        finish(runs[i], o[i]);
+      }
+    };
     if (fn == nullptr) {
-      for (auto& r : out[g]) {
-        r.status = Status::error;
-        r.message = "lockstep: no kernel of " + std::to_string(B) + " lanes (1, 2, 4 or 8)";
-      }
-    } else {
-      lockstep::GroupPlan& p = plans[g];
-      p.group = &groups[g];
-      p.out = o;
-      lockstep::plan_group(p);
-      if (!p.error.empty()) {
-        for (auto& r : out[g]) {
-          r.status = Status::error;
-          r.message = p.error;
-        }
-      } else {
-        for (std::size_t i = 0; i < groups[g].runs.size(); ++i) slots.push_back({&p, i});
-        continue;
-      }
+      fail_all("lockstep: no kernel of " + std::to_string(B) + " lanes (1, 2, 4 or 8)");
+      continue;
     }
-    for (std::size_t i = 0; i < groups[g].runs.size(); ++i) finish(groups[g].runs[i], o[i]);
+    lockstep::GroupPlan& p = plans[g];
+    p.group = &groups[g];
+    p.out = o;
+    lockstep::plan_group(p);
+    if (!p.error.empty()) {
+      fail_all(p.error);
+      continue;
+    }
+    for (std::size_t i = 0; i < runs.size(); ++i) slots.push_back({&p, i});
   }
   // Batches in order: full, or ended early by a group that does not fit the batch's first.
   std::size_t first = 0;
@@ -103,7 +89,7 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
            slots[first].plan->fits(*slots[end].plan))
       ++end;
     const std::span<const lockstep::Slot> batch(slots.data() + first, end - first);
-    fly_slots(batch, fn, B);
+    lockstep::fly_batch(batch, fn, B);
     for (const auto& s : batch) finish(s.plan->group->runs[s.run], s.plan->out[s.run]);
     first = end;
   }

@@ -242,12 +242,11 @@ std::vector<std::optional<io::SampleRows>> fly_samples(const study::Study& s,
     groups.push_back({&jobs[j].cfg, jobs[j].runs, &*jobs[j].turbulence});
     flown.push_back(j);
   }
-  const SampleOptions& o0 = options.empty() ? SampleOptions{} : options[0];
-  const flight::Simd simd = o0.simd ? *o0.simd : flight::simd_level();
+  const flight::Simd simd =
+      !options.empty() && options[0].simd ? *options[0].simd : flight::simd_level();
   std::vector<std::vector<flight::Outcome>> outcomes = flight::fly_lockstep(groups, simd);
   std::vector<std::optional<io::SampleRows>> out(n);
-  for (std::size_t j = 0; j < n; ++j)
-    if (options[j].interrupt && options[j].interrupt->load()) return out;  // all std::nullopt
+  if (n > 0 && options[0].interrupt && options[0].interrupt->load()) return out;  // all nullopt
   for (std::size_t g = 0; g < flown.size(); ++g)
     finish(jobs[flown[g]], s, options[flown[g]], outcomes[g]);
   for (std::size_t j = 0; j < n; ++j) out[j] = std::move(jobs[j].rows);

@@ -79,6 +79,14 @@ io::SampleRows fly(const study::Study& s, std::uint64_t k, flight::Simd simd) {
   return rows ? *rows : io::SampleRows{};
 }
 
+// The kernel levels this CPU runs.
+std::vector<flight::Simd> levels() {
+  std::vector<flight::Simd> v;
+  for (const flight::Simd l : {flight::Simd::sse2, flight::Simd::avx2, flight::Simd::avx512})
+    if (flight::simd_supported(l)) v.push_back(l);
+  return v;
+}
+
 TEST(SampleFlightLockstep, EveryShippedStudyEqualsTheScalarPathOnEveryInstructionSet) {
   int studies = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(QUADMC_SOURCE_DIR) / "studies")) {
@@ -87,9 +95,7 @@ TEST(SampleFlightLockstep, EveryShippedStudyEqualsTheScalarPathOnEveryInstructio
     ++studies;
     for (const std::uint64_t k : some_samples(s)) {
       const io::SampleRows scalar = fly(s, k, flight::Simd::scalar);
-      for (const flight::Simd level :
-           {flight::Simd::sse2, flight::Simd::avx2, flight::Simd::avx512}) {
-        if (!flight::simd_supported(level)) continue;
+      for (const flight::Simd level : levels()) {
         expect_same_rows(scalar, fly(s, k, level),
                          entry.path().stem().string() + " sample " + std::to_string(k) + " " +
                              flight::simd_name(level));
@@ -130,9 +136,7 @@ TEST(SampleFlightLockstep, SeveralSamplesAtOnceEqualTheScalarPathOnEveryShippedS
       SampleScratch scratch;
       scalar.push_back(*fly_sample(s, ks[j], o, scratch));
     }
-    for (const flight::Simd level :
-         {flight::Simd::sse2, flight::Simd::avx2, flight::Simd::avx512}) {
-      if (!flight::simd_supported(level)) continue;
+    for (const flight::Simd level : levels()) {
       for (auto& o : opts) o.simd = level;
       SampleScratch scratch;
       const auto rows = fly_samples(s, ks, opts, scratch);

@@ -310,8 +310,17 @@ void plan_group(GroupPlan& p) {
 }
 
 void fly_batch(std::span<const Slot> slots, StepFn fn, int B) {
-  auto batch = std::make_unique<Batch>(slots, fn, B);
-  batch->fly();
+  try {
+    auto batch = std::make_unique<Batch>(slots, fn, B);
+    batch->fly();
+  } catch (const std::exception& e) {  // allocation: every run of the batch fails
+    for (const auto& s : slots) {
+      Outcome& o = s.plan->out[s.run];
+      o.status = Status::error;
+      o.message = error_message(e.what(), o.end_time);
+    }
+  }
+  for (const auto& s : slots) s.plan->out[s.run].batch_runs = static_cast<int>(slots.size());
 }
 
 }  // namespace quadmc::flight::lockstep

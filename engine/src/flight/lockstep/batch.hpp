@@ -43,7 +43,8 @@ struct Slot {
 };
 
 // Flies the slots (at most `B`, every plan fitting the first) in lockstep with `fn`, writing each
-// slot's outcome. Throws only what allocation throws; observers' exceptions fail their run.
+// slot's outcome and its batch_runs. Never throws: an observer's exception fails its run, an
+// allocation failure every run of the batch.
 void fly_batch(std::span<const Slot> slots, StepFn fn, int B);
 
 }  // namespace quadmc::flight::lockstep
