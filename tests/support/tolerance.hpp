@@ -169,6 +169,13 @@ inline constexpr double kRk4VsDopri5RotorSpeed = 0.1;  // rad/s
 // Measured 7.7e-4 (gyro + centripetal); a mis-wired or doubled factor gives 40-100 %.
 inline constexpr double kLinearResponse = 0.1;
 
+// model::pow (quadmc/model/pow.hpp) against long double powl (~1e-19 relative, so exact at this
+// scale): its 128-entry tables hold correctly rounded values, the log is carried to ~2^-66 and
+// p log x as a double-double, so what is left is the exp table's and the last rounding's half
+// ulp each: measured at most 1.017 ulp over 2e6 random x in [1e-12, 1e12], p in [-4, 4]. A wrong
+// table entry, a lost low part or a truncated polynomial gives 2 to 1e13 ulp.
+inline constexpr double kPowUlps = 1.1;
+
 // --- study (engine/src/study) ---------------------------------------------------------------
 // Normal quantile (AS 241, ~1e-16 relative) against scipy's ndtri (Cephes, also ~1e-16): both
 // round-off limited; 1e-14 relative to max(1, |z|).

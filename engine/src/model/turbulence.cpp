@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadmc/model/pow.hpp"
 #include "quadmc/model/wind.hpp"
 
 namespace quadmc::model::turbulence {
@@ -41,10 +42,13 @@ AltitudeScales altitude_scales(const Turbulence& p, double altitude) {
   AltitudeScales a;
   a.h_ft = std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
   const double k = 0.177 + 0.000823 * a.h_ft;
+  const double base[2] = {k, k}, exponent[2] = {1.2, 0.4};
+  double power[2];  // k^1.2, k^0.4
+  model::pow_lanes<2>(base, exponent, power);
   a.Lw = a.h_ft * kFoot;
-  a.Luv = a.h_ft / std::pow(k, 1.2) * kFoot;
+  a.Luv = a.h_ft / power[0] * kFoot;
   a.sigma_w = 0.1 * p.w20;
-  a.sigma_uv = a.sigma_w / std::pow(k, 0.4);
+  a.sigma_uv = a.sigma_w / power[1];
   return a;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "quadmc/model/pow.hpp"
+
 namespace quadmc::model {
 namespace {
 
@@ -47,7 +49,7 @@ double MeanWind::gust_speed(double t) const {
 
 double MeanWind::profile_factor(double y) const {
   if (y <= 0.0) return 0.0;
-  return std::pow(y / profile_ref_altitude_, profile_exponent_);
+  return model::pow(y / profile_ref_altitude_, profile_exponent_);
 }
 
 Eigen::Vector3d MeanWind::at(double t, double y) const {

@@ -16,6 +16,10 @@ namespace quadmc {
 //    take-off), new metric rms_position_error_hover; flights unchanged bit for bit, and every
 //    other metric too (window_start 0). A stored study without metric windows reruns with all
 //    windows 0, the version-2 definitions.
-inline constexpr int kNumericsVersion = 3;
+// 4: session 7: x^p of the wind profile (eq 19) and of the Dryden scales is model::pow
+//    (quadmc/model/pow.hpp: table-driven exp(p log x), within 1.1 ulp of the correctly rounded
+//    value, the same bits in every lane of every vector width) instead of glibc's pow (within
+//    0.52 ulp); every flight with wind or turbulence moves in the last bits.
+inline constexpr int kNumericsVersion = 4;
 
 }  // namespace quadmc

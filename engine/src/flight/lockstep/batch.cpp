@@ -48,7 +48,7 @@ struct Member {
 
 class Batch {
  public:
-  Batch(std::span<const Slot> slots, StepFn fn, int B) : fn_(fn), B_(B) {
+  Batch(std::span<const Slot> slots, StepFn fn, ProfileFn pfn, int B) : fn_(fn), pfn_(pfn), B_(B) {
     n_ = static_cast<int>(slots.size());
     for (int l = 0; l < B_; ++l) {
       const Slot& s = slots[l < n_ ? l : 0];  // a lane past the runs rests, like lane 0's
@@ -107,6 +107,7 @@ class Batch {
   }
 
   StepFn fn_;
+  ProfileFn pfn_;
   int B_, n_ = 0, members_ = 0;
   Member member_[kMaxLanes];
   int mem_[kMaxLanes] = {};
@@ -204,11 +205,11 @@ void Batch::fly() {
       mb.gust[2] = wind.gust_speed(t + dt);
       if (turbulent) model::turbulence::draw_normals(mb.rng, mb.normals);
     }
-    // The wind profile at the step's start, for the turbulence and the kernel's first stage.
-    for (int l = 0; l < B_; ++l) {
-      profile_[l] = plan(l).plant->wind.profile_factor(X(idx::position + 1, l));
+    // The wind profile at the step's start, for the turbulence and the kernel's first stage,
+    // worked out by the kernel's instruction set (MeanWind::profile_factor's operations).
+    pfn_(k_, x_ + (idx::position + 1) * B_, profile_);
+    for (int l = 0; l < B_; ++l)
       for (int i = 0; i < 3; ++i) gust_[i * B_ + l] = mem(l).gust[i];
-    }
     if (turbulent) {
       for (int l = 0; l < n_; ++l) {
         if (!alive_[l]) continue;
@@ -309,9 +310,9 @@ void plan_group(GroupPlan& p) {
   }
 }
 
-void fly_batch(std::span<const Slot> slots, StepFn fn, int B) {
+void fly_batch(std::span<const Slot> slots, StepFn fn, ProfileFn pfn, int B) {
   try {
-    auto batch = std::make_unique<Batch>(slots, fn, B);
+    auto batch = std::make_unique<Batch>(slots, fn, pfn, B);
     batch->fly();
   } catch (const std::exception& e) {  // allocation: every run of the batch fails
     for (const auto& s : slots) {

@@ -1,27 +1,17 @@
 // The constants a lockstep kernel reads, worked out once per flight from the configuration.
 #include "consts.hpp"
 
-#include <cmath>
 #include <numbers>
 
 #include "quadmc/model/wind.hpp"
 
 namespace quadmc::flight {
-namespace {
-
-// The scalar path's pow, out of line so the kernels call exactly it, lane by lane.
-double scalar_pow(double a, double b) {
-  return std::pow(a, b);
-}
-
-}  // namespace
 
 void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::Plant& plant) {
   const Vehicle& v = cfg.vehicle;
   const Motor& m = cfg.motor;
   k.ideal = m.model == MotorModel::ideal;
   k.feedforward = m.speed_feedforward;
-  k.pow = &scalar_pow;
   k.mass[l] = v.mass;
   k.gravity[l] = v.gravity;
   k.thrust_coeff[l] = v.thrust_coeff;

@@ -11,12 +11,13 @@
 namespace quadmc::flight::lockstep {
 
 // What the kernel needs from `cfg`, in the scalar model's arithmetic, in lane `lane` of `k`; the
-// batch-wide values (ideal, feedforward, pow) too, which the caller keeps equal across lanes.
+// batch-wide values (ideal, feedforward) too, which the caller keeps equal across lanes.
 void set_lane(Consts& k, int lane, const FlightConfig& cfg, const model::Plant& plant);
 // `cfg` in every lane.
 Consts consts_of(const FlightConfig& cfg, const model::Plant& plant);
 
 // The kernel of `s` (not scalar) for `lanes` lanes (1, 2, 4, 8); null otherwise.
 StepFn step_function(Simd s, int lanes);
+ProfileFn profile_function(Simd s, int lanes);
 
 }  // namespace quadmc::flight::lockstep

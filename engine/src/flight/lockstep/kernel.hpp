@@ -14,8 +14,7 @@ inline constexpr int kMaxLanes = 8;
 // so the lanes of a batch may fly different configurations (several samples); what changes the
 // kernel's branches (ideal, feedforward) is the same in every lane of a batch.
 struct Consts {
-  bool ideal, feedforward;        // motor: ideal, or bldc with or without feed-forward
-  double (*pow)(double, double);  // the scalar path's std::pow, called lane by lane
+  bool ideal, feedforward;  // motor: ideal, or bldc with or without feed-forward
   // Vehicle.
   double mass[kMaxLanes], gravity[kMaxLanes], thrust_coeff[kMaxLanes];
   double arm_thrust[kMaxLanes];  // thrust_coeff * arm_length
@@ -49,18 +48,24 @@ struct StepIO {
 };
 
 using StepFn = void (*)(const Consts&, const StepIO&);
+// MeanWind::profile_factor of B altitudes y [B] into out [B], each lane with its own y0 and p
+// (the kernel's own first-stage profile, for the turbulence and StepIO::profile).
+using ProfileFn = void (*)(const Consts&, const double* y, double* out);
 
 // Lane widths each instruction set is compiled for.
 inline constexpr int kWidths[] = {1, 2, 4, 8};
 
 namespace sse2 {
 StepFn step_function(int lanes);
-}
+ProfileFn profile_function(int lanes);
+}  // namespace sse2
 namespace avx2 {
 StepFn step_function(int lanes);
-}
+ProfileFn profile_function(int lanes);
+}  // namespace avx2
 namespace avx512 {
 StepFn step_function(int lanes);
-}
+ProfileFn profile_function(int lanes);
+}  // namespace avx512
 
 }  // namespace quadmc::flight::lockstep

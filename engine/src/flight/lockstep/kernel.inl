@@ -11,15 +11,17 @@
 //   coefficients [x, y, z, w]: (x^2 + z^2) + (y^2 + w^2), then a division (not a reciprocal).
 // No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
 // correctly rounded on every width; the only transcendental function here, the wind profile's
-// pow, is called lane by lane through Consts::pow (the scalar path's own libm call, never a
-// vector variant). Branches of the scalar code are selects. Every configuration value is a lane
-// of its own (Consts), so lanes of different samples share a batch.
+// pow, is model::pow (quadmc/model/pow.hpp), the scalar path's own function, whose lanes compute
+// the same operations at every width. Branches of the scalar code are selects. Every
+// configuration value is a lane of its own (Consts), so lanes of different samples share a batch.
 //
-// Nothing from a shared header is instantiated here: a weak inline symbol built with AVX-512
-// could be picked by the linker for the baseline code. The lane type and every function live in
-// the instruction set's own namespace; only the builtins sqrt and fabs are used.
+// No inline symbol shared with other translation units is instantiated here: one built with
+// AVX-512 could be picked by the linker for the baseline code. The lane type and every function
+// live in the instruction set's own namespace, model::pow has internal linkage; besides it only
+// the builtins sqrt and fabs are used.
 
 #include "kernel.hpp"
+#include "quadmc/model/pow.hpp"
 
 #ifndef QUADMC_ISA
 #error "define QUADMC_ISA (sse2, avx2, avx512) before including kernel.inl"
@@ -230,6 +232,16 @@ QL KL<B> lanes_of(const Consts& k) {
 }
 
 // model::derivative (dynamics.cpp) for B lanes; `gust` is every lane's MeanWind::gust_speed(t).
+// MeanWind::profile_factor: (y / y0)^p, 0 at y <= 0.
+template <int B>
+QL L<B> profile_factor(const L<B>& y, const L<B>& y0, const L<B>& p) {
+  L<B> ratio, r;
+  for (int i = 0; i < B; ++i) ratio.v[i] = y.v[i] / y0.v[i];
+  model::pow_lanes<B>(ratio.v, p.v, r.v);
+  for (int i = 0; i < B; ++i) r.v[i] = y.v[i] <= 0.0 ? 0.0 : r.v[i];
+  return r;
+}
+
 // `profile_at`: the wind profile factor of every lane's altitude when known (else worked out).
 template <int B>
 QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& gust,
@@ -278,11 +290,7 @@ QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& g
   if (profile_at) {
     profile = *profile_at;
   } else {
-    for (int i = 0; i < B; ++i) {
-      const double y = x[1].v[i];
-      profile.v[i] =
-          y <= 0.0 ? 0.0 : k.pow(y / c.profile_ref_altitude.v[i], c.profile_exponent.v[i]);
-    }
+    profile = profile_factor(x[1], c.profile_ref_altitude, c.profile_exponent);
   }
   const L<B> gp = gust * profile;
   L<B> vw[3];
@@ -376,9 +384,33 @@ template <int B>
     for (int j = 0; j < 3; ++j) store(io.rotation + (3 * i + j) * B, R.r[i][j]);
 }
 
+template <int B>
+void profile(const Consts& k, const double* y, double* out) {
+  L<B> yl, y0, p;
+  load(y, yl);
+  load(k.profile_ref_altitude, y0);
+  load(k.profile_exponent, p);
+  store(out, profile_factor(yl, y0, p));
+}
+
 #undef QL
 
 }  // namespace
+
+ProfileFn profile_function(int lanes) {
+  switch (lanes) {
+    case 1:
+      return &profile<1>;
+    case 2:
+      return &profile<2>;
+    case 4:
+      return &profile<4>;
+    case 8:
+      return &profile<8>;
+    default:
+      return nullptr;
+  }
+}
 
 StepFn step_function(int lanes) {
   switch (lanes) {

@@ -41,6 +41,20 @@ lockstep::StepFn lockstep::step_function(Simd s, int lanes) {
   return nullptr;
 }
 
+lockstep::ProfileFn lockstep::profile_function(Simd s, int lanes) {
+  switch (s) {
+    case Simd::sse2:
+      return lockstep::sse2::profile_function(lanes);
+    case Simd::avx2:
+      return lockstep::avx2::profile_function(lanes);
+    case Simd::avx512:
+      return lockstep::avx512::profile_function(lanes);
+    case Simd::scalar:
+      break;
+  }
+  return nullptr;
+}
+
 namespace {
 
 Simd default_level() {

@@ -3,7 +3,8 @@
 // scalar code has: altitudes at and below the ground (no profile), a negative quaternion scalar
 // part (the renormalisation's sign), an unnormalised quaternion, rotor speeds slightly below zero
 // (the clip) and far above the command (voltage saturation at 0 and at the maximum), zero wind,
-// feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width.
+// feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width;
+// the kernel's wind profile (profile_function) against MeanWind::profile_factor too.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -67,7 +68,9 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
     if (!simd_supported(level)) continue;
     for (const int B : {1, 2, 4, 8}) {
       const StepFn fn = step_function(level, B);
+      const ProfileFn pfn = profile_function(level, B);
       ASSERT_NE(fn, nullptr);
+      ASSERT_NE(pfn, nullptr);
       for (int round = 0; round < 40; ++round) {
         const double t = 0.37 * round;  // before, during and after the gusts
         Case c[8];
@@ -87,6 +90,14 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
           gust[1 * B + l] = plant.wind.gust_speed(t + 0.5 * h);
           gust[2 * B + l] = plant.wind.gust_speed(t + h);
         }
+        // The kernel's profile (the batch's first stage and turbulence) is the scalar one.
+        double kernel_prof[8];
+        pfn(k, x + (idx::position + 1) * B, kernel_prof);
+        for (int l = 0; l < B; ++l)
+          ASSERT_TRUE(same(kernel_prof[l], prof[l]))
+              << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
+              << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
+              << prof[l];
         const StepIO io{x, rot, cmd, turb, fac, prof, gust, t, h};
         fn(k, io);
         for (int l = 0; l < B; ++l) {
