@@ -11,3 +11,7 @@ set_target_properties(quadmc_bench_writer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${
 add_executable(quadmc_bench_batch bench_batch.cpp)
 target_link_libraries(quadmc_bench_batch PRIVATE quadmc::engine quadmc_options)
 set_target_properties(quadmc_bench_batch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# model::pow against glibc's pow at each lane width the kernels use: docs/performance.md.
+add_executable(quadmc_bench_pow bench_pow.cpp)
+target_link_libraries(quadmc_bench_pow PRIVATE quadmc::engine quadmc_options)
+set_target_properties(quadmc_bench_pow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

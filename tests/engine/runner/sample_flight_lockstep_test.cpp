@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "quadmc/config/json.hpp"
 #include "quadmc/flight/lockstep.hpp"
 #include "quadmc/runner/sample_flight.hpp"
 #include "quadmc/runner/study_runner.hpp"
@@ -51,23 +52,23 @@ void expect_same_rows(const io::SampleRows& a, const io::SampleRows& b, const st
   }
 }
 
-// A shipped study shortened to 6 s (1 s of the manoeuvre) so the test stays short, its metric
-// windows moved inside the flight so every metric is a number. Under ASan and UBSan (scripts/
-// test's second pass) a step costs ~35x more; those check memory and undefined behaviour, not
-// values, so there the flights are 2.5 s: the same code paths (hover, manoeuvre, every metric
-// window, recording, every lane layout) in 40 % of the steps.
-#ifdef __SANITIZE_ADDRESS__
-constexpr double kDuration = 2.5;
-#else
-constexpr double kDuration = 6.0;
-#endif
+// A shipped study as it flies (every gust, the whole manoeuvre). Under ASan and UBSan
+// (scripts/test's second pass) a step costs ~35x more and those check memory and undefined
+// behaviour, not values: there the flights are cut to 6 s (take-off, hover, 1 s of the manoeuvre)
+// with the metric windows moved inside them, so every code path still runs, in a quarter of the
+// steps. The cut goes into base_json too, which each sample's configuration is patched from.
 study::Study shortened(const fs::path& file) {
   study::Study s = study::load_study(file);
+#ifdef __SANITIZE_ADDRESS__
+  constexpr double kDuration = 6.0;
   s.base.scenario.duration = std::min(s.base.scenario.duration, kDuration);
   s.base.scenario.maneuver_start = std::min(s.base.scenario.maneuver_start, kDuration - 1.0);
   auto& w = s.base.metrics;
   w.hover_window_start = std::min(w.hover_window_start, s.base.scenario.maneuver_start - 0.5);
   w.maneuver_skip = std::min(w.maneuver_skip, 0.5);
+  s.base_json = config::to_json(s.base);
+  EXPECT_EQ(study::config_for_sample(s, 0).scenario.duration, kDuration);
+#endif
   return s;
 }
 
