@@ -27,12 +27,10 @@ struct Data {
 
 // The kernels' instruction sets, inlined into functions built for them (as kernel_*.cpp are).
 [[gnu::target("avx2")]] void lanes_avx2(Data& d) {
-  for (int i = 0; i < kValues; i += 4)
-    quadmc::model::pow_lanes<4>(&d.x[i], &d.p[i], &d.r[i]);
+  for (int i = 0; i < kValues; i += 4) quadmc::model::pow_lanes<4>(&d.x[i], &d.p[i], &d.r[i]);
 }
 [[gnu::target("avx512f")]] void lanes_avx512(Data& d) {
-  for (int i = 0; i < kValues; i += 8)
-    quadmc::model::pow_lanes<8>(&d.x[i], &d.p[i], &d.r[i]);
+  for (int i = 0; i < kValues; i += 8) quadmc::model::pow_lanes<8>(&d.x[i], &d.p[i], &d.r[i]);
 }
 
 template <class F>
@@ -74,14 +72,15 @@ int main(int argc, char** argv) {
     std::string name;
     void (*f)(Data&);
   };
-  std::vector<Way> ways{
-      {"model::pow, 1 lane", [](Data& e) {
-         for (int i = 0; i < kValues; ++i) e.r[i] = quadmc::model::pow(e.x[i], e.p[i]);
-       }},
-      {"model::pow, 8 lanes (SSE2)", [](Data& e) {
-         for (int i = 0; i < kValues; i += 8)
-           quadmc::model::pow_lanes<8>(&e.x[i], &e.p[i], &e.r[i]);
-       }}};
+  std::vector<Way> ways{{"model::pow, 1 lane",
+                         [](Data& e) {
+                           for (int i = 0; i < kValues; ++i)
+                             e.r[i] = quadmc::model::pow(e.x[i], e.p[i]);
+                         }},
+                        {"model::pow, 8 lanes (SSE2)", [](Data& e) {
+                           for (int i = 0; i < kValues; i += 8)
+                             quadmc::model::pow_lanes<8>(&e.x[i], &e.p[i], &e.r[i]);
+                         }}};
   if (__builtin_cpu_supports("avx2")) ways.push_back({"model::pow, 4 lanes (AVX2)", lanes_avx2});
   if (__builtin_cpu_supports("avx512f"))
     ways.push_back({"model::pow, 8 lanes (AVX-512)", lanes_avx512});
