@@ -47,9 +47,9 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
   std::vector<std::vector<Outcome>> out(groups.size());
   for (std::size_t g = 0; g < groups.size(); ++g) out[g].resize(groups[g].runs.size());
   const int B = lanes > 0 ? lanes : simd_lanes(simd);
-  const bool kernel = simd != Simd::scalar && simd_supported(simd);
-  const lockstep::StepFn fn = kernel ? lockstep::step_function(simd, B) : nullptr;
-  const lockstep::ProfileFn pfn = kernel ? lockstep::profile_function(simd, B) : nullptr;
+  const lockstep::Kernel kernel = simd == Simd::scalar || !simd_supported(simd)
+                                      ? lockstep::Kernel{}
+                                      : lockstep::kernel(simd, B);
 
   // Every group either flown one by one, failed, or planned and its runs laid out as slots.
   std::vector<lockstep::GroupPlan> plans(groups.size());
@@ -68,7 +68,7 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
         finish(runs[i], o[i]);
       }
     };
-    if (fn == nullptr) {
+    if (kernel.step == nullptr) {
       fail_all("lockstep: no kernel of " + std::to_string(B) + " lanes (1, 2, 4 or 8)");
       continue;
     }
@@ -90,7 +90,7 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
            slots[first].plan->fits(*slots[end].plan))
       ++end;
     const std::span<const lockstep::Slot> batch(slots.data() + first, end - first);
-    lockstep::fly_batch(batch, fn, pfn, B);
+    lockstep::fly_batch(batch, kernel, B);
     for (const auto& s : batch) finish(s.plan->group->runs[s.run], s.plan->out[s.run]);
     first = end;
   }

@@ -48,7 +48,7 @@ struct Member {
 
 class Batch {
  public:
-  Batch(std::span<const Slot> slots, StepFn fn, ProfileFn pfn, int B) : fn_(fn), pfn_(pfn), B_(B) {
+  Batch(std::span<const Slot> slots, const Kernel& kernel, int B) : kernel_(kernel), B_(B) {
     n_ = static_cast<int>(slots.size());
     for (int l = 0; l < B_; ++l) {
       const Slot& s = slots[l < n_ ? l : 0];  // a lane past the runs rests, like lane 0's
@@ -106,8 +106,7 @@ class Batch {
     }
   }
 
-  StepFn fn_;
-  ProfileFn pfn_;
+  Kernel kernel_;
   int B_, n_ = 0, members_ = 0;
   Member member_[kMaxLanes];
   int mem_[kMaxLanes] = {};
@@ -207,7 +206,7 @@ void Batch::fly() {
     }
     // The wind profile at the step's start, for the turbulence and the kernel's first stage,
     // worked out by the kernel's instruction set (MeanWind::profile_factor's operations).
-    pfn_(k_, x_ + (idx::position + 1) * B_, profile_);
+    kernel_.profile(k_, x_ + (idx::position + 1) * B_, profile_);
     for (int l = 0; l < B_; ++l)
       for (int i = 0; i < 3; ++i) gust_[i * B_ + l] = mem(l).gust[i];
     if (turbulent) {
@@ -228,7 +227,7 @@ void Batch::fly() {
     }
 
     io.t = t;
-    fn_(k_, io);
+    kernel_.step(k_, io);
     t = static_cast<double>(n + 1) * dt;
     for (int m = 0; m < members_; ++m)
       if (member_[m].live)
@@ -310,9 +309,9 @@ void plan_group(GroupPlan& p) {
   }
 }
 
-void fly_batch(std::span<const Slot> slots, StepFn fn, ProfileFn pfn, int B) {
+void fly_batch(std::span<const Slot> slots, const Kernel& kernel, int B) {
   try {
-    auto batch = std::make_unique<Batch>(slots, fn, pfn, B);
+    auto batch = std::make_unique<Batch>(slots, kernel, B);
     batch->fly();
   } catch (const std::exception& e) {  // allocation: every run of the batch fails
     for (const auto& s : slots) {

@@ -42,10 +42,9 @@ struct Slot {
   std::size_t run;
 };
 
-// Flies the slots (at most `B`, every plan fitting the first) in lockstep with the kernel `fn` and
-// its profile `pfn` (one instruction set and width), writing each slot's outcome and its
-// batch_runs. Never throws: an observer's exception fails its run, an allocation failure every
-// run of the batch.
-void fly_batch(std::span<const Slot> slots, StepFn fn, ProfileFn pfn, int B);
+// Flies the slots (at most `B`, every plan fitting the first) in lockstep with `kernel` (one
+// instruction set at width B), writing each slot's outcome and its batch_runs. Never throws: an
+// observer's exception fails its run, an allocation failure every run of the batch.
+void fly_batch(std::span<const Slot> slots, const Kernel& kernel, int B);
 
 }  // namespace quadmc::flight::lockstep

@@ -16,8 +16,7 @@ void set_lane(Consts& k, int lane, const FlightConfig& cfg, const model::Plant& 
 // `cfg` in every lane.
 Consts consts_of(const FlightConfig& cfg, const model::Plant& plant);
 
-// The kernel of `s` (not scalar) for `lanes` lanes (1, 2, 4, 8); null otherwise.
-StepFn step_function(Simd s, int lanes);
-ProfileFn profile_function(Simd s, int lanes);
+// The kernel of `s` (not scalar) for `lanes` lanes (1, 2, 4, 8); null functions otherwise.
+Kernel kernel(Simd s, int lanes);
 
 }  // namespace quadmc::flight::lockstep

@@ -51,21 +51,23 @@ using StepFn = void (*)(const Consts&, const StepIO&);
 // MeanWind::profile_factor of B altitudes y [B] into out [B], each lane with its own y0 and p
 // (the kernel's own first-stage profile, for the turbulence and StepIO::profile).
 using ProfileFn = void (*)(const Consts&, const double* y, double* out);
+// One instruction set's functions at one width (both null when there is none).
+struct Kernel {
+  StepFn step = nullptr;
+  ProfileFn profile = nullptr;
+};
 
 // Lane widths each instruction set is compiled for.
 inline constexpr int kWidths[] = {1, 2, 4, 8};
 
 namespace sse2 {
-StepFn step_function(int lanes);
-ProfileFn profile_function(int lanes);
-}  // namespace sse2
+Kernel kernel(int lanes);
+}
 namespace avx2 {
-StepFn step_function(int lanes);
-ProfileFn profile_function(int lanes);
-}  // namespace avx2
+Kernel kernel(int lanes);
+}
 namespace avx512 {
-StepFn step_function(int lanes);
-ProfileFn profile_function(int lanes);
-}  // namespace avx512
+Kernel kernel(int lanes);
+}
 
 }  // namespace quadmc::flight::lockstep

@@ -231,7 +231,6 @@ QL KL<B> lanes_of(const Consts& k) {
   return c;
 }
 
-// model::derivative (dynamics.cpp) for B lanes; `gust` is every lane's MeanWind::gust_speed(t).
 // MeanWind::profile_factor: (y / y0)^p, 0 at y <= 0.
 template <int B>
 QL L<B> profile_factor(const L<B>& y, const L<B>& y0, const L<B>& p) {
@@ -242,6 +241,7 @@ QL L<B> profile_factor(const L<B>& y, const L<B>& y0, const L<B>& p) {
   return r;
 }
 
+// model::derivative (dynamics.cpp) for B lanes; `gust` is every lane's MeanWind::gust_speed(t).
 // `profile_at`: the wind profile factor of every lane's altitude when known (else worked out).
 template <int B>
 QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& gust,
@@ -397,33 +397,18 @@ void profile(const Consts& k, const double* y, double* out) {
 
 }  // namespace
 
-ProfileFn profile_function(int lanes) {
+Kernel kernel(int lanes) {
   switch (lanes) {
     case 1:
-      return &profile<1>;
+      return {&step<1>, &profile<1>};
     case 2:
-      return &profile<2>;
+      return {&step<2>, &profile<2>};
     case 4:
-      return &profile<4>;
+      return {&step<4>, &profile<4>};
     case 8:
-      return &profile<8>;
+      return {&step<8>, &profile<8>};
     default:
-      return nullptr;
-  }
-}
-
-StepFn step_function(int lanes) {
-  switch (lanes) {
-    case 1:
-      return &step<1>;
-    case 2:
-      return &step<2>;
-    case 4:
-      return &step<4>;
-    case 8:
-      return &step<8>;
-    default:
-      return nullptr;
+      return {};
   }
 }
 

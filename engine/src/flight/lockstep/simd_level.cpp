@@ -27,32 +27,18 @@ bool cpu_has(Simd s) {
 
 }  // namespace
 
-lockstep::StepFn lockstep::step_function(Simd s, int lanes) {
+lockstep::Kernel lockstep::kernel(Simd s, int lanes) {
   switch (s) {
     case Simd::sse2:
-      return lockstep::sse2::step_function(lanes);
+      return lockstep::sse2::kernel(lanes);
     case Simd::avx2:
-      return lockstep::avx2::step_function(lanes);
+      return lockstep::avx2::kernel(lanes);
     case Simd::avx512:
-      return lockstep::avx512::step_function(lanes);
+      return lockstep::avx512::kernel(lanes);
     case Simd::scalar:
       break;
   }
-  return nullptr;
-}
-
-lockstep::ProfileFn lockstep::profile_function(Simd s, int lanes) {
-  switch (s) {
-    case Simd::sse2:
-      return lockstep::sse2::profile_function(lanes);
-    case Simd::avx2:
-      return lockstep::avx2::profile_function(lanes);
-    case Simd::avx512:
-      return lockstep::avx512::profile_function(lanes);
-    case Simd::scalar:
-      break;
-  }
-  return nullptr;
+  return {};
 }
 
 namespace {

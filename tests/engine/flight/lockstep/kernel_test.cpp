@@ -4,7 +4,7 @@
 // part (the renormalisation's sign), an unnormalised quaternion, rotor speeds slightly below zero
 // (the clip) and far above the command (voltage saturation at 0 and at the maximum), zero wind,
 // feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width;
-// the kernel's wind profile (profile_function) against MeanWind::profile_factor too.
+// the kernel's wind profile (Kernel::profile) against MeanWind::profile_factor too.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -67,10 +67,9 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
   for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
     if (!simd_supported(level)) continue;
     for (const int B : {1, 2, 4, 8}) {
-      const StepFn fn = step_function(level, B);
-      const ProfileFn pfn = profile_function(level, B);
-      ASSERT_NE(fn, nullptr);
-      ASSERT_NE(pfn, nullptr);
+      const Kernel kern = kernel(level, B);
+      ASSERT_NE(kern.step, nullptr);
+      ASSERT_NE(kern.profile, nullptr);
       for (int round = 0; round < 40; ++round) {
         const double t = 0.37 * round;  // before, during and after the gusts
         Case c[8];
@@ -92,14 +91,14 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
         }
         // The kernel's profile (the batch's first stage and turbulence) is the scalar one.
         double kernel_prof[8];
-        pfn(k, x + (idx::position + 1) * B, kernel_prof);
+        kern.profile(k, x + (idx::position + 1) * B, kernel_prof);
         for (int l = 0; l < B; ++l)
           ASSERT_TRUE(same(kernel_prof[l], prof[l]))
               << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
               << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
               << prof[l];
         const StepIO io{x, rot, cmd, turb, fac, prof, gust, t, h};
-        fn(k, io);
+        kern.step(k, io);
         for (int l = 0; l < B; ++l) {
           const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
           const model::StateVector want = model::step(plant, c[l].f, t, c[l].x, c[l].u, h);
