@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "hand_loop.hpp"
+#include "median.hpp"
 #include "quadmc/flight/flight.hpp"
 #include "quadmc/flight/lockstep.hpp"
 #include "quadmc/runner/metrics.hpp"
@@ -29,10 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using quadmc::bench::median;
 
 struct Rate {
   double flights_per_s, steps_per_s;

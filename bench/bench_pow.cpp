@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "median.hpp"
 #include "quadmc/model/pow.hpp"
 
 namespace {
@@ -44,11 +45,7 @@ double values_per_second(Data& d, F&& f) {
   return kValues * static_cast<double>(kPasses) / s;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+using quadmc::bench::median;
 
 }  // namespace
 
