@@ -151,8 +151,9 @@ struct ExpParts {
   if (x == 0.0) return p > 0.0 ? 0.0 : kInf;
   if (std::isinf(x)) return p > 0.0 ? kInf : 0.0;
   if (std::isinf(p)) return (x > 1.0) == (p > 0.0) ? kInf : 0.0;
-  Pair lg = log_normal(x < 0x1p-1022 ? x * 0x1p54 : x);
-  if (x < 0x1p-1022) {  // subnormal: ln x = ln(x 2^54) - 54 ln 2
+  const bool subnormal = x < 0x1p-1022;
+  Pair lg = log_normal(subnormal ? x * 0x1p54 : x);
+  if (subnormal) {                                              // ln x = ln(x 2^54) - 54 ln 2
     const Pair a = two_sum(lg.hi, -54.0 * pow_tables::kLn2Hi);  // the product is exact
     lg = fast_two_sum(a.hi, (a.lo + lg.lo) - 54.0 * pow_tables::kLn2Lo);
   }
