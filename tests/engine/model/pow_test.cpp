@@ -16,7 +16,8 @@
 namespace quadmc::model {
 namespace {
 
-using test::tolerance::kPowUlps;
+// QUADMC_TOL_SCALE < 1 tightens it (to see the real residuals); nothing loosens it.
+const double kPowUlps = test::tol_strict(test::tolerance::kPowUlps);
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
