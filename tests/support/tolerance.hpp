@@ -172,9 +172,9 @@ inline constexpr double kLinearResponse = 0.1;
 // model::pow (quadmc/model/pow.hpp) against long double powl (~1e-19 relative, so exact at this
 // scale): its 128-entry tables hold correctly rounded values, the log is carried to ~2^-66 and
 // p log x as a double-double, so what is left is the exp table's and the last rounding's half
-// ulp each: measured at most 1.017 ulp over 2e6 random x in [1e-12, 1e12], p in [-4, 4] (1.004 over
-// the test's own 400000). A wrong
-// table entry, a lost low part or a truncated polynomial gives 2 to 1e13 ulp.
+// ulp each: measured at most 1.017 ulp over 2e6 random x in [1e-12, 1e12], p in [-4, 4] (1.004
+// over the test's own 400000). A wrong table entry, a lost low part or a truncated polynomial
+// gives 2 to 1e13 ulp.
 inline constexpr double kPowUlps = 1.1;
 
 // --- study (engine/src/study) ---------------------------------------------------------------
