@@ -193,7 +193,7 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
 TEST(Cli, CtrlCFlushesAndSaysHowToResume) {
   const auto d = scratch_dir("sigint");
   const auto study = (kData / "kill.json").string();
-  // Time an uninterrupted single-thread run, then interrupt another half-way (works on a slow
+  // Time an uninterrupted single-thread run, then interrupt another part-way (works on a slow
   // sanitizer build as on a fast one).
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(finished(
@@ -201,16 +201,42 @@ TEST(Cli, CtrlCFlushesAndSaysHowToResume) {
           d / "log")));
   const auto whole = std::chrono::steady_clock::now() - t0;
   const fs::path out = d / "r.h5";
-  const pid_t pid = spawn({"run", study, "-o", out.string(), "--threads", "1", "--progress", "none",
-                           "--flush-every", "1000"},
-                          d / "log");
-  std::this_thread::sleep_for(whole / 2);
-  kill(pid, SIGINT);
-  ASSERT_EQ(wait_for(pid), 130) << slurp(d / "log");
-  const auto log = slurp(d / "log");
-  EXPECT_NE(log.find("--resume"), std::string::npos) << log;
+  const fs::path partial = out.string() + ".partial";
+  // One timing is noise on a loaded machine (CI once saw the interrupted run finish inside half
+  // the first run's time). Bisect the delay instead: a run that finished was interrupted too
+  // late, one with nothing on disk too early (perhaps before its handler was installed).
+  auto lo = std::chrono::steady_clock::duration::zero();
+  auto hi = whole;
+  bool interrupted_mid_run = false;
+  std::string log;
+  std::uint64_t done = 0;
+  for (int attempt = 0; attempt < 10 && !interrupted_mid_run; ++attempt) {
+    fs::remove(out);
+    fs::remove(partial);
+    fs::remove(d / "log");
+    const pid_t pid = spawn({"run", study, "-o", out.string(), "--threads", "1", "--progress",
+                             "none", "--flush-every", "1000"},
+                            d / "log");
+    const auto delay = (lo + hi) / 2;
+    std::this_thread::sleep_for(delay);
+    kill(pid, SIGINT);
+    const int rc = wait_for(pid);
+    log = slurp(d / "log");
+    if (finished(rc)) {
+      hi = delay;
+      continue;
+    }
+    ASSERT_EQ(rc, 130) << log;
+    const bool handled = log.find("--resume") != std::string::npos;
+    done = handled ? done_samples(partial) : 0;  // unhandled: the file may be half-made
+    if (done == 0) {
+      lo = delay;
+      continue;
+    }
+    interrupted_mid_run = true;
+  }
+  ASSERT_TRUE(interrupted_mid_run) << "no interrupt landed part-way in 10 tries\n" << log;
   // Flushed on the way out even though no batch of 1000 had filled.
-  const auto done = done_samples(out.string() + ".partial");
   EXPECT_GT(done, 0u);
   EXPECT_LT(done, 40u);
   ASSERT_TRUE(finished(
