@@ -13,20 +13,22 @@ constexpr double kFoot = 0.3048;           // m
 constexpr double kMaxAltitudeFt = 1000.0;  // upper end of the low-altitude model
 const double kSqrt3 = std::sqrt(3.0);
 
+}  // namespace
+
 // I_n(x) = integral_0^x s^n exp(-2 s) ds for n = 0, 1, 2: the discrete noise covariance of the
 // second-order filter in its scaled coordinates. Series for small x (the closed forms cancel
 // catastrophically when dt << tau, the usual case), closed forms otherwise.
 void moment_integrals(double x, double& i0, double& i1, double& i2) {
-  if (x < 0.5) {
+  if (x < kSeriesBelow) {
     // s^n e^{-2s} = sum_k (-2)^k s^{n+k}/k!  =>  I_n = sum_k (-2)^k x^{n+k+1} / (k! (n+k+1)).
     double term = 1.0;  // (-2x)^k / k!
     i0 = i1 = i2 = 0.0;
-    for (int k = 0; k < 40; ++k) {
+    for (int k = 0; k < kSeriesTerms; ++k) {
       i0 += term * x / (k + 1);
       i1 += term * x * x / (k + 2);
       i2 += term * x * x * x / (k + 3);
       term *= -2.0 * x / (k + 1);
-      if (std::abs(term) < 1e-18) break;
+      if (std::abs(term) < kSeriesTermTiny) break;
     }
     return;
   }
@@ -36,20 +38,31 @@ void moment_integrals(double x, double& i0, double& i1, double& i2) {
   i2 = (2.0 - e * (2.0 + 4.0 * x + 4.0 * x * x)) / 8.0;
 }
 
-}  // namespace
+double altitude_ft(const Turbulence& p, double altitude) {
+  return std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
+}
 
-AltitudeScales altitude_scales(const Turbulence& p, double altitude) {
+double altitude_base(double h_ft) {
+  return 0.177 + 0.000823 * h_ft;
+}
+
+AltitudeScales altitude_scales_of(const Turbulence& p, double h_ft, const double power[2]) {
   AltitudeScales a;
-  a.h_ft = std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
-  const double k = 0.177 + 0.000823 * a.h_ft;
-  const double base[2] = {k, k}, exponent[2] = {1.2, 0.4};
-  double power[2];  // k^1.2, k^0.4
-  model::pow_lanes<2>(base, exponent, power);
+  a.h_ft = h_ft;
   a.Lw = a.h_ft * kFoot;
   a.Luv = a.h_ft / power[0] * kFoot;
   a.sigma_w = 0.1 * p.w20;
   a.sigma_uv = a.sigma_w / power[1];
   return a;
+}
+
+AltitudeScales altitude_scales(const Turbulence& p, double altitude) {
+  const double h_ft = altitude_ft(p, altitude);
+  const double k = altitude_base(h_ft);
+  const double base[2] = {k, k};
+  double power[2];
+  model::pow_lanes<2>(base, kAltitudeExponents, power);
+  return altitude_scales_of(p, h_ft, power);
 }
 
 Scales scales(const AltitudeScales& a, const Turbulence& p, double airspeed) {
@@ -67,7 +80,7 @@ Scales scales(const Turbulence& p, double altitude, double airspeed) {
 }
 
 Scales scales(const Turbulence& p, double altitude, double airspeed, AltitudeScales& memo) {
-  const double h_ft = std::clamp(std::max(altitude, p.min_altitude) / kFoot, 0.0, kMaxAltitudeFt);
+  const double h_ft = altitude_ft(p, altitude);
   if (!(memo.h_ft == h_ft)) memo = altitude_scales(p, altitude);
   return scales(memo, p, airspeed);
 }
@@ -100,6 +113,13 @@ void draw_normals(random::Stream& rng, double* normals) {
 }
 
 State step(const State& s, const Scales& sc, double dt, const double* normals) {
+  double moments[3];
+  moment_integrals(dt / sc.tau_w, moments[0], moments[1], moments[2]);
+  return step(s, sc, dt, normals, moments);
+}
+
+State step(const State& s, const Scales& sc, double dt, const double* normals,
+           const double moments[3]) {
   const double nu = normals[0], nv = normals[1], n1 = normals[2], n2 = normals[3];
   State o;
   // First order: exact OU update; sqrt(1 - a^2) via expm1 for accuracy at dt << tau.
@@ -115,8 +135,7 @@ State step(const State& s, const Scales& sc, double dt, const double* normals) {
   // noise covariance [[I2, I1], [I1, I0]](x); output (1 - sqrt3) y1 + sqrt3 y2 has unit variance.
   const double x = dt / sc.tau_w;
   const double a = std::exp(-x);
-  double i0, i1, i2;
-  moment_integrals(x, i0, i1, i2);
+  const double i0 = moments[0], i1 = moments[1], i2 = moments[2];
   const double l11 = std::sqrt(i2);
   const double l21 = i1 / l11;
   const double l22 = std::sqrt(std::max(i0 - l21 * l21, 0.0));

@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "quadmc/config/params.hpp"
+#include "quadmc/model/dryden_series.hpp"
 #include "quadmc/random/stream.hpp"
 
 namespace quadmc::model::turbulence {
@@ -43,6 +44,13 @@ struct AltitudeScales {
   double Lw = 0.0, Luv = 0.0, sigma_w = 0.0, sigma_uv = 0.0;
 };
 AltitudeScales altitude_scales(const Turbulence& p, double altitude);
+// Its pieces, for a caller that works out the two powers of many altitudes at once (the lockstep
+// batch, at its kernel's width): h_ft, the base b = 0.177 + 0.000823 h_ft, and the scales from
+// b^kAltitudeExponents[0] and b^kAltitudeExponents[1] (model::pow's values, at any width).
+inline constexpr double kAltitudeExponents[2] = {1.2, 0.4};
+double altitude_ft(const Turbulence& p, double altitude);
+double altitude_base(double h_ft);
+AltitudeScales altitude_scales_of(const Turbulence& p, double h_ft, const double power[2]);
 Scales scales(const AltitudeScales& a, const Turbulence& p, double airspeed);
 // The same values as scales(p, altitude, airspeed), the altitude part reused from `memo` while
 // h_ft is unchanged (below min_altitude it always is).
@@ -50,6 +58,10 @@ Scales scales(const Turbulence& p, double altitude, double airspeed, AltitudeSca
 
 // A state drawn from the stationary distribution (draws kNormalsPerStep normals).
 State stationary_start(random::Stream& rng);
+
+// I_n(x) = integral_0^x s^n exp(-2 s) ds, n = 0, 1, 2: the vertical filter's noise covariance at
+// x = dt / tau_w: the series of dryden_series.hpp below kSeriesBelow, closed forms from there.
+void moment_integrals(double x, double& i0, double& i1, double& i2);
 
 // Advance by dt at the given altitude [m] and airspeed [m/s]; draws kNormalsPerStep normals.
 State step(const State& s, const Turbulence& p, double dt, double altitude, double airspeed,
@@ -60,6 +72,9 @@ State step(const State& s, const Scales& sc, double dt, random::Stream& rng);
 // The same with the step's kNormalsPerStep normals drawn already (draw_normals): runs flown in
 // lockstep on one stream (common random numbers) draw them once for all.
 State step(const State& s, const Scales& sc, double dt, const double* normals);
+// The same with moment_integrals(dt / sc.tau_w) at hand.
+State step(const State& s, const Scales& sc, double dt, const double* normals,
+           const double moments[3]);
 // The next kNormalsPerStep normals of `rng`, in the order step() uses them.
 void draw_normals(random::Stream& rng, double* normals);
 

@@ -70,6 +70,7 @@ class Batch {
   void fly();
 
  private:
+  void turbulence(double dt);
   double& X(int i, int l) { return x_[i * B_ + l]; }
   Member& mem(int l) { return member_[mem_[l]]; }
   const GroupPlan& plan(int l) { return *member_[mem_[l]].plan; }
@@ -128,10 +129,61 @@ class Batch {
   GroundState ground_[kMaxLanes];
   model::turbulence::State ts_[kMaxLanes];
   model::turbulence::AltitudeScales altitude_[kMaxLanes];
+  model::turbulence::Scales scales_[kMaxLanes];
+  // The Dryden scales' powers: base [lane], exponents and results [kAltitudeExponents][lane].
+  double h_ft_[kMaxLanes] = {}, power_base_[kMaxLanes] = {};
+  double power_exponent_[2][kMaxLanes] = {}, power_[2][kMaxLanes] = {};
+  bool altitude_moved_[kMaxLanes] = {};
+  // The vertical filter's series: x = dt / tau_w [lane] and I_0, I_1, I_2 [n][lane].
+  double series_x_[kMaxLanes] = {}, moment_[3][kMaxLanes] = {};
   StepSample sample_[kMaxLanes];
   bool with_wind_[kMaxLanes] = {};
   bool alive_[kMaxLanes] = {};
 };
+
+// Every flying lane's turbulence for the step of length dt: turbulence::scales(p, y, airspeed,
+// memo), step() and inertial() as the scalar loop calls them, but with the scales' two powers
+// (of every lane whose altitude moved) and the vertical filter's series worked out for all lanes
+// at once by the kernel's instruction set: the same operations, lane by lane.
+void Batch::turbulence(double dt) {
+  namespace tb = model::turbulence;
+  bool moved = false;
+  for (int l = 0; l < B_; ++l) {
+    power_base_[l] = 1.0;  // a lane with nothing to work out
+    altitude_moved_[l] = false;
+    if (l >= n_ || !alive_[l]) continue;
+    h_ft_[l] = tb::altitude_ft(cfg(l).wind.turbulence, xs_[l][idx::position + 1]);
+    if (altitude_[l].h_ft == h_ft_[l]) continue;
+    power_base_[l] = tb::altitude_base(h_ft_[l]);
+    altitude_moved_[l] = moved = true;
+  }
+  if (moved)
+    for (int e = 0; e < 2; ++e) kernel_.pow(power_base_, power_exponent_[e], power_[e]);
+  for (int l = 0; l < B_; ++l) {
+    series_x_[l] = 0.0;  // a lane with nothing to work out
+    if (l >= n_ || !alive_[l]) continue;
+    const Turbulence& turbulence = cfg(l).wind.turbulence;
+    if (altitude_moved_[l]) {
+      const double power[2] = {power_[0][l], power_[1][l]};
+      altitude_[l] = tb::altitude_scales_of(turbulence, h_ft_[l], power);
+    }
+    // MeanWind::at(t, y), its profile factor worked out by the kernel.
+    const Eigen::Vector3d mean = (mem(l).gust[0] * profile_[l]) * plan(l).plant->wind.direction();
+    const Eigen::Vector3d v_rel = R_[l] * model::velocity_body(xs_[l]) - mean;
+    scales_[l] = tb::scales(altitude_[l], turbulence, v_rel.norm());
+    series_x_[l] = dt / scales_[l].tau_w;
+  }
+  kernel_.moments(series_x_, moment_[0], moment_[1], moment_[2]);
+  for (int l = 0; l < n_; ++l) {
+    if (!alive_[l]) continue;
+    double moments[3] = {moment_[0][l], moment_[1][l], moment_[2][l]};
+    if (!(series_x_[l] < tb::kSeriesBelow))  // the closed forms, not the series
+      tb::moment_integrals(series_x_[l], moments[0], moments[1], moments[2]);
+    ts_[l] = tb::step(ts_[l], scales_[l], dt, mem(l).normals, moments);
+    u_[l].turbulence = tb::inertial(ts_[l], scales_[l], plan(l).plant->wind.direction());
+    for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = u_[l].turbulence[i];
+  }
+}
 
 void Batch::fly() {
   const GroupPlan& shape = *member_[0].plan;  // every member fits it
@@ -142,6 +194,8 @@ void Batch::fly() {
 
   for (int m = 0; m < members_; ++m)
     if (turbulent) member_[m].ts0 = model::turbulence::stationary_start(member_[m].rng);
+  for (int e = 0; e < 2; ++e)
+    for (int l = 0; l < B_; ++l) power_exponent_[e][l] = model::turbulence::kAltitudeExponents[e];
   for (int l = 0; l < B_; ++l) {
     set_lane(k_, l, cfg(l), *plan(l).plant);
     xs_[l] = model::initial_state();
@@ -209,22 +263,7 @@ void Batch::fly() {
     kernel_.profile(k_, x_ + (idx::position + 1) * B_, profile_);
     for (int l = 0; l < B_; ++l)
       for (int i = 0; i < 3; ++i) gust_[i * B_ + l] = mem(l).gust[i];
-    if (turbulent) {
-      for (int l = 0; l < n_; ++l) {
-        if (!alive_[l]) continue;
-        const model::Plant& p = *plan(l).plant;
-        const model::StateVector& x = xs_[l];
-        const double y = x[idx::position + 1];
-        // MeanWind::at(t, y), its profile factor worked out above.
-        const Eigen::Vector3d mean = (mem(l).gust[0] * profile_[l]) * p.wind.direction();
-        const Eigen::Vector3d v_rel = R_[l] * model::velocity_body(x) - mean;
-        const model::turbulence::Scales sc =
-            model::turbulence::scales(cfg(l).wind.turbulence, y, v_rel.norm(), altitude_[l]);
-        ts_[l] = model::turbulence::step(ts_[l], sc, dt, mem(l).normals);
-        u_[l].turbulence = model::turbulence::inertial(ts_[l], sc, p.wind.direction());
-        for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = u_[l].turbulence[i];
-      }
-    }
+    if (turbulent) turbulence(dt);
 
     io.t = t;
     kernel_.step(k_, io);

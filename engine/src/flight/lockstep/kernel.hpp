@@ -51,10 +51,17 @@ using StepFn = void (*)(const Consts&, const StepIO&);
 // MeanWind::profile_factor of B altitudes y [B] into out [B], each lane with its own y0 and p
 // (the kernel's own first-stage profile, for the turbulence and StepIO::profile).
 using ProfileFn = void (*)(const Consts&, const double* y, double* out);
-// One instruction set's functions at one width (both null when there is none).
+// model::pow of B lanes, x [B] to the powers p [B] into out [B] (the Dryden scales' powers).
+using PowFn = void (*)(const double* x, const double* p, double* out);
+// turbulence::moment_integrals of B lanes x [B] into i0, i1, i2 [B], right in every lane with
+// x < turbulence::kSeriesBelow (the series); the others are the caller's to work out.
+using MomentsFn = void (*)(const double* x, double* i0, double* i1, double* i2);
+// One instruction set's functions at one width (all null when there is none).
 struct Kernel {
   StepFn step = nullptr;
   ProfileFn profile = nullptr;
+  PowFn pow = nullptr;
+  MomentsFn moments = nullptr;
 };
 
 // Lane widths each instruction set is compiled for.

@@ -21,6 +21,7 @@
 // the builtins sqrt and fabs are used.
 
 #include "kernel.hpp"
+#include "quadmc/model/dryden_series.hpp"
 #include "quadmc/model/pow.hpp"
 
 #ifndef QUADMC_ISA
@@ -393,6 +394,41 @@ void profile(const Consts& k, const double* y, double* out) {
   store(out, profile_factor(yl, y0, p));
 }
 
+template <int B>
+void powers(const double* x, const double* p, double* out) {
+  model::pow_lanes<B>(x, p, out);
+}
+
+// turbulence::moment_integrals' series for B lanes of x [B]: every lane performs the scalar
+// loop's operations, in its order, until its own stop (later iterations leave it unchanged).
+// Lanes with x >= kSeriesBelow (or NaN) take the closed forms there: the caller redoes them.
+template <int B>
+void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
+  namespace ts = model::turbulence;
+  L<B> x, term = bc<B>(1.0), i0 = bc<B>(0.0), i1 = i0, i2 = i0;
+  load(xp, x);
+  M<B> on;
+  for (int i = 0; i < B; ++i) on.v[i] = -1;
+  for (int k = 0; k < ts::kSeriesTerms; ++k) {
+    const double k1 = k + 1, k2 = k + 2, k3 = k + 3;
+    const L<B> tx = term * x, txx = tx * x;
+    i0 = sel(on, i0 + tx / k1, i0);
+    i1 = sel(on, i1 + txx / k2, i1);
+    i2 = sel(on, i2 + txx * x / k3, i2);
+    term = sel(on, term * (-2.0 * x / k1), term);
+    const M<B> tiny = lt(abs(term), ts::kSeriesTermTiny);
+    bool any = false;
+    for (int i = 0; i < B; ++i) {
+      on.v[i] = on.v[i] & ~tiny.v[i];
+      any = any || on.v[i] != 0;
+    }
+    if (!any) break;
+  }
+  store(i0p, i0);
+  store(i1p, i1);
+  store(i2p, i2);
+}
+
 #undef QL
 
 }  // namespace
@@ -400,13 +436,13 @@ void profile(const Consts& k, const double* y, double* out) {
 Kernel kernel(int lanes) {
   switch (lanes) {
     case 1:
-      return {&step<1>, &profile<1>};
+      return {&step<1>, &profile<1>, &powers<1>, &moments<1>};
     case 2:
-      return {&step<2>, &profile<2>};
+      return {&step<2>, &profile<2>, &powers<2>, &moments<2>};
     case 4:
-      return {&step<4>, &profile<4>};
+      return {&step<4>, &profile<4>, &powers<4>, &moments<4>};
     case 8:
-      return {&step<8>, &profile<8>};
+      return {&step<8>, &profile<8>, &powers<8>, &moments<8>};
     default:
       return {};
   }

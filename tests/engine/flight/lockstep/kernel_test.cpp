@@ -4,9 +4,11 @@
 // part (the renormalisation's sign), an unnormalised quaternion, rotor speeds slightly below zero
 // (the clip) and far above the command (voltage saturation at 0 and at the maximum), zero wind,
 // feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width;
-// the kernel's wind profile (Kernel::profile) against MeanWind::profile_factor too.
+// the kernel's wind profile (Kernel::profile) against MeanWind::profile_factor too, and its
+// powers (Kernel::pow) and series (Kernel::moments) against the Dryden filter's own.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
 #include <string>
@@ -14,6 +16,7 @@
 #include "../engine/src/flight/lockstep/consts.hpp"
 #include "quadmc/model/rotation.hpp"
 #include "quadmc/model/step.hpp"
+#include "quadmc/model/turbulence.hpp"
 #include "quadmc/model/wind.hpp"
 
 namespace quadmc::flight::lockstep {
@@ -167,6 +170,77 @@ TEST(LockstepKernel, LanesOfDifferentConfigurationsEachEqualTheirOwnModelStep) {
   check(cfgs, "five configurations");
   for (auto& c : cfgs) c.motor.model = MotorModel::ideal;
   check(cfgs, "five configurations, ideal motors");
+}
+
+// The batch works out the Dryden scales from the kernel's powers of turbulence::altitude_base:
+// every lane must give turbulence::altitude_scales' bits, on every level and width, at altitudes
+// below the floor, inside the model's range and above its 1000 ft cap.
+TEST(LockstepKernel, PowersGiveTheDrydenScalesOfTheScalarPath) {
+  Turbulence turb;
+  turb.enabled = true;
+  turb.w20 = 7.5;
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> altitude(-5.0, 400.0);
+  for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
+    if (!simd_supported(level)) continue;
+    for (const int B : {1, 2, 4, 8}) {
+      const Kernel kern = kernel(level, B);
+      ASSERT_NE(kern.pow, nullptr);
+      for (int round = 0; round < 200; ++round) {
+        double y[8], h_ft[8], base[8], power[2][8], exponent[2][8];
+        for (int l = 0; l < B; ++l) {
+          y[l] = altitude(g);
+          h_ft[l] = model::turbulence::altitude_ft(turb, y[l]);
+          base[l] = model::turbulence::altitude_base(h_ft[l]);
+          for (int e = 0; e < 2; ++e) exponent[e][l] = model::turbulence::kAltitudeExponents[e];
+        }
+        for (int e = 0; e < 2; ++e) kern.pow(base, exponent[e], power[e]);
+        for (int l = 0; l < B; ++l) {
+          const double pw[2] = {power[0][l], power[1][l]};
+          const auto got = model::turbulence::altitude_scales_of(turb, h_ft[l], pw);
+          const auto want = model::turbulence::altitude_scales(turb, y[l]);
+          const std::string where = std::string(simd_name(level)) + " x" + std::to_string(B) +
+                                    ", y " + std::to_string(y[l]);
+          ASSERT_TRUE(same(got.h_ft, want.h_ft)) << where;
+          ASSERT_TRUE(same(got.Lw, want.Lw)) << where;
+          ASSERT_TRUE(same(got.Luv, want.Luv)) << where << ": " << got.Luv << " vs " << want.Luv;
+          ASSERT_TRUE(same(got.sigma_w, want.sigma_w)) << where;
+          ASSERT_TRUE(same(got.sigma_uv, want.sigma_uv))
+              << where << ": " << got.sigma_uv << " vs " << want.sigma_uv;
+        }
+      }
+    }
+  }
+}
+
+// The vertical filter's series at the kernel's width: lanes whose sums stop after different
+// numbers of terms (x from 0 to just under kSeriesBelow, the usual dt / tau_w ~ 1e-4 among them)
+// each equal turbulence::moment_integrals bit for bit, on every level and width.
+TEST(LockstepKernel, MomentsEqualTheScalarSeriesLaneByLane) {
+  std::mt19937_64 g(12);
+  std::uniform_real_distribution<double> decade(-8.0, std::log10(model::turbulence::kSeriesBelow));
+  for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
+    if (!simd_supported(level)) continue;
+    for (const int B : {1, 2, 4, 8}) {
+      const Kernel kern = kernel(level, B);
+      ASSERT_NE(kern.moments, nullptr);
+      for (int round = 0; round < 500; ++round) {
+        double x[8], i[3][8];
+        for (int l = 0; l < B; ++l) x[l] = std::pow(10.0, decade(g));
+        if (round == 0) x[0] = 0.0;
+        if (round == 1) x[B - 1] = std::nextafter(model::turbulence::kSeriesBelow, 0.0);
+        kern.moments(x, i[0], i[1], i[2]);
+        for (int l = 0; l < B; ++l) {
+          double want[3];
+          model::turbulence::moment_integrals(x[l], want[0], want[1], want[2]);
+          for (int n = 0; n < 3; ++n)
+            ASSERT_TRUE(same(i[n][l], want[n]))
+                << simd_name(level) << " x" << B << ", lane " << l << ", x " << x[l] << ": I" << n
+                << " " << i[n][l] << " vs " << want[n];
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

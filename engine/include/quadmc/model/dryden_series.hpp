@@ -1,0 +1,15 @@
+#pragma once
+// The constants of the Dryden vertical filter's noise-covariance series
+// (turbulence::moment_integrals), in a header of their own: the lockstep kernel sums the same
+// series at its instruction set's width (engine/src/flight/lockstep/kernel.inl) and includes
+// nothing else of the model.
+//   I_n(x) = sum_k (-2)^k x^(n+k+1) / (k! (n+k+1)), n = 0, 1, 2, for x < kSeriesBelow
+// (the closed forms cancel catastrophically when dt << tau, the usual case).
+
+namespace quadmc::model::turbulence {
+
+inline constexpr double kSeriesBelow = 0.5;
+inline constexpr int kSeriesTerms = 40;           // at most; at x = 0.5, 20 are needed
+inline constexpr double kSeriesTermTiny = 1e-18;  // stop once |(-2x)^k / k!| is below this
+
+}  // namespace quadmc::model::turbulence
