@@ -5,6 +5,9 @@
 // lockstep path (flight::fly_lockstep) on 1 thread at every instruction set the CPU runs, and
 // samples of 2 runs flown a batch each against sharing batches. Medians
 // of several repetitions. Not a test: numbers go to docs/performance.md.
+//   quadmc_bench [--reps N] [--flights N] [--threads N] [--turbulence]
+// --turbulence flies every engine measurement with Dryden turbulence on (as the shipped studies
+// do); the hand loop has none, so then read the ratios to the scalar engine, not to it.
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -113,9 +116,10 @@ Rate time_lockstep(const FlightConfig& cfg, const Factors& f, int flights, fligh
 // configuration (another wind direction) and stream, on 1 thread at `level`: flown a sample per
 // fly_lockstep call (lanes left empty, as before samples shared batches) or all in one call
 // (packed into whole batches).
-Rate time_samples(const Factors& f, int samples, flight::Simd level, bool shared) {
+Rate time_samples(const FlightConfig& base, const Factors& f, int samples, flight::Simd level,
+                  bool shared) {
   constexpr int kRuns = 2;
-  std::vector<FlightConfig> cfgs(samples);
+  std::vector<FlightConfig> cfgs(samples, base);
   std::vector<random::Stream> streams;
   std::vector<runner::MetricsAccumulator> metrics;
   metrics.reserve(samples * kRuns);
@@ -159,6 +163,7 @@ Rate time_samples(const Factors& f, int samples, flight::Simd level, bool shared
 
 int main(int argc, char** argv) {
   int reps = 5, flights = 8, threads = tbb::info::default_concurrency();
+  bool turbulent = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
       reps = std::atoi(argv[++i]);
@@ -166,17 +171,21 @@ int main(int argc, char** argv) {
       flights = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc)
       threads = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--turbulence"))
+      turbulent = true;
     else {
-      std::printf("usage: quadmc_bench [--reps N] [--flights N] [--threads N]\n");
+      std::printf("usage: quadmc_bench [--reps N] [--flights N] [--threads N] [--turbulence]\n");
       return 2;
     }
   }
-  const FlightConfig cfg;  // the paper's scenario and parameters (params.hpp defaults)
+  FlightConfig cfg;  // the paper's scenario and parameters (params.hpp defaults)
+  cfg.wind.turbulence.enabled = turbulent;
   const Factors full{true, true, true, true, false};
   const long steps_per_flight = std::lround(cfg.scenario.duration / cfg.integrator.dt);
-  std::printf("paper scenario: %.0f s, dt = %g s, full model, %s motors; %d reps, median\n",
+  std::printf("paper scenario: %.0f s, dt = %g s, full model, %s motors%s; %d reps, median\n",
               cfg.scenario.duration, cfg.integrator.dt,
-              cfg.motor.model == MotorModel::bldc ? "bldc" : "ideal", reps);
+              cfg.motor.model == MotorModel::bldc ? "bldc" : "ideal",
+              turbulent ? ", Dryden turbulence (not in the hand loop)" : "", reps);
 
   std::vector<double> hand;
   double checksum = 0;
@@ -224,8 +233,8 @@ int main(int argc, char** argv) {
   if (!lockstep.empty()) {
     std::vector<double> a, b;
     for (int r = 0; r < reps; ++r) {
-      a.push_back(time_samples(full, samples, widest, false).steps_per_s);
-      b.push_back(time_samples(full, samples, widest, true).steps_per_s);
+      a.push_back(time_samples(cfg, full, samples, widest, false).steps_per_s);
+      b.push_back(time_samples(cfg, full, samples, widest, true).steps_per_s);
     }
     alone.steps_per_s = median(a);
     shared.steps_per_s = median(b);

@@ -1,7 +1,9 @@
 // One lockstep batch: the kernel steps every lane; what is not in the kernel (controller,
 // turbulence filter, ground contact, checks, the per-step sample, observers) runs lane by lane on
 // the scalar path's own code (sample.hpp), and what a configuration's lanes share (the gust
-// speed, the turbulence draws, the reference, the desired velocity) once per group and step.
+// speed, the turbulence draws, the reference, the desired velocity) once per group and step. The
+// turbulence filter's two costly parts, the scales' powers and the noise series, are the
+// kernel's too (Kernel::pow, Kernel::moments): the same operations at its width.
 #include "batch.hpp"
 
 #include <exception>

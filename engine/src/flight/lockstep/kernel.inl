@@ -18,7 +18,7 @@
 // No inline symbol shared with other translation units is instantiated here: one built with
 // AVX-512 could be picked by the linker for the baseline code. The lane type and every function
 // live in the instruction set's own namespace, model::pow has internal linkage; besides it only
-// the builtins sqrt and fabs are used.
+// the builtins sqrt, fabs and bit_cast are used.
 
 #include "kernel.hpp"
 #include "quadmc/model/dryden_series.hpp"
@@ -402,6 +402,19 @@ void powers(const double* x, const double* p, double* out) {
 // turbulence::moment_integrals' series for B lanes of x [B]: every lane performs the scalar
 // loop's operations, in its order, until its own stop (later iterations leave it unchanged).
 // Lanes with x >= kSeriesBelow (or NaN) take the closed forms there: the caller redoes them.
+// m ? a : b by bit masks: computing both sides always, so GCC keeps the lanes together (with ?:
+// it moves the division of a lane that stopped under a branch, one lane at a time).
+template <int B>
+QL L<B> blend(const M<B>& m, const L<B>& a, const L<B>& b) {
+  L<B> r;
+  for (int i = 0; i < B; ++i) {
+    const auto bits = (__builtin_bit_cast(long long, a.v[i]) & m.v[i]) |
+                      (__builtin_bit_cast(long long, b.v[i]) & ~m.v[i]);
+    r.v[i] = __builtin_bit_cast(double, bits);
+  }
+  return r;
+}
+
 template <int B>
 void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
   namespace ts = model::turbulence;
@@ -412,10 +425,10 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
   for (int k = 0; k < ts::kSeriesTerms; ++k) {
     const double k1 = k + 1, k2 = k + 2, k3 = k + 3;
     const L<B> tx = term * x, txx = tx * x;
-    i0 = sel(on, i0 + tx / k1, i0);
-    i1 = sel(on, i1 + txx / k2, i1);
-    i2 = sel(on, i2 + txx * x / k3, i2);
-    term = sel(on, term * (-2.0 * x / k1), term);
+    i0 = blend(on, i0 + tx / k1, i0);
+    i1 = blend(on, i1 + txx / k2, i1);
+    i2 = blend(on, i2 + txx * x / k3, i2);
+    term = blend(on, term * (-2.0 * x / k1), term);
     const M<B> tiny = lt(abs(term), ts::kSeriesTermTiny);
     bool any = false;
     for (int i = 0; i < B; ++i) {
