@@ -168,6 +168,9 @@ FlightConfig short_turbulent(double duration) {
   cfg.scenario.duration = duration;
   cfg.scenario.maneuver_start = std::min(cfg.scenario.maneuver_start, 0.5 * duration);
   cfg.wind.turbulence.enabled = true;
+  // Below the floor (10 ft) the Dryden scales never change; the paper hovers at 1 m, so lower it
+  // and every step of the climb and the manoeuvre moves them (the batch works them out anew).
+  cfg.wind.turbulence.min_altitude = 0.05;
   return cfg;
 }
 
