@@ -399,9 +399,6 @@ void powers(const double* x, const double* p, double* out) {
   model::pow_lanes<B>(x, p, out);
 }
 
-// turbulence::moment_integrals' series for B lanes of x [B]: every lane performs the scalar
-// loop's operations, in its order, until its own stop (later iterations leave it unchanged).
-// Lanes with x >= kSeriesBelow (or NaN) take the closed forms there: the caller redoes them.
 // m ? a : b by bit masks: computing both sides always, so GCC keeps the lanes together (with ?:
 // it moves the division of a lane that stopped under a branch, one lane at a time).
 template <int B>
@@ -415,6 +412,9 @@ QL L<B> blend(const M<B>& m, const L<B>& a, const L<B>& b) {
   return r;
 }
 
+// turbulence::moment_integrals' series for B lanes of x [B]: every lane performs the scalar
+// loop's operations, in its order, until its own stop (later iterations leave it unchanged).
+// Lanes with x >= kSeriesBelow (or NaN) take the closed forms there: the caller redoes them.
 template <int B>
 void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
   namespace ts = model::turbulence;
