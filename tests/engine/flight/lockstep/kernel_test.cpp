@@ -55,6 +55,24 @@ Case random_case(std::mt19937_64& g, int kind) {
   return c;
 }
 
+// f(level, B, kernel) for every level this CPU runs and every width, each kernel complete; stops
+// at the first fatal failure, as the loops it replaces did.
+template <class F>
+void for_each_kernel(F&& f) {
+  for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
+    if (!simd_supported(level)) continue;
+    for (const int B : kWidths) {
+      const Kernel kern = kernel(level, B);
+      ASSERT_NE(kern.step, nullptr);
+      ASSERT_NE(kern.profile, nullptr);
+      ASSERT_NE(kern.pow, nullptr);
+      ASSERT_NE(kern.moments, nullptr);
+      f(level, B, kern);
+      if (::testing::Test::HasFatalFailure()) return;
+    }
+  }
+}
+
 // Lane l flies cfgs[l % cfgs.size()] (every configuration with the same motor model and
 // feed-forward switch, as a batch's lanes have).
 void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
@@ -67,58 +85,52 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
   }
   std::mt19937_64 g(7);
   const double h = cfgs[0].integrator.dt;
-  for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
-    if (!simd_supported(level)) continue;
-    for (const int B : {1, 2, 4, 8}) {
-      const Kernel kern = kernel(level, B);
-      ASSERT_NE(kern.step, nullptr);
-      ASSERT_NE(kern.profile, nullptr);
-      for (int round = 0; round < 40; ++round) {
-        const double t = 0.37 * round;  // before, during and after the gusts
-        Case c[8];
-        alignas(64) double x[idx::size * 8], rot[9 * 8], cmd[4 * 8], turb[3 * 8], fac[5 * 8],
-            prof[8], gust[3 * 8];
-        for (int l = 0; l < B; ++l) {
-          const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
-          c[l] = random_case(g, round * 8 + l);
-          for (int i = 0; i < idx::size; ++i) x[i * B + l] = c[l].x[i];
-          for (int r = 0; r < 4; ++r) cmd[r * B + l] = c[l].u.rotor_speed_cmd[r];
-          for (int i = 0; i < 3; ++i) turb[i * B + l] = c[l].u.turbulence[i];
-          const Factors& f = c[l].f;
-          const bool on[5] = {f.centripetal, f.gyro, f.drag, f.wind, f.rotor_inertia};
-          for (int i = 0; i < 5; ++i) fac[i * B + l] = on[i] ? 1.0 : 0.0;
-          prof[l] = plant.wind.profile_factor(c[l].x[idx::position + 1]);
-          gust[0 * B + l] = plant.wind.gust_speed(t);
-          gust[1 * B + l] = plant.wind.gust_speed(t + 0.5 * h);
-          gust[2 * B + l] = plant.wind.gust_speed(t + h);
-        }
-        // The kernel's profile (the batch's first stage and turbulence) is the scalar one.
-        double kernel_prof[8];
-        kern.profile(k, x + (idx::position + 1) * B, kernel_prof);
-        for (int l = 0; l < B; ++l)
-          ASSERT_TRUE(same(kernel_prof[l], prof[l]))
-              << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
-              << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
-              << prof[l];
-        const StepIO io{x, rot, cmd, turb, fac, prof, gust, t, h};
-        kern.step(k, io);
-        for (int l = 0; l < B; ++l) {
-          const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
-          const model::StateVector want = model::step(plant, c[l].f, t, c[l].x, c[l].u, h);
-          const Eigen::Matrix3d R = model::rotation_of(want);
-          const std::string where = what + ", " + simd_name(level) + " x" + std::to_string(B) +
-                                    ", round " + std::to_string(round) + ", lane " +
-                                    std::to_string(l);
-          for (int i = 0; i < idx::size; ++i)
-            ASSERT_TRUE(same(x[i * B + l], want[i]))
-                << where << ", x[" << i << "] " << x[i * B + l] << " vs " << want[i];
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-              ASSERT_TRUE(same(rot[(3 * i + j) * B + l], R(i, j))) << where << ", R" << i << j;
-        }
+  for_each_kernel([&](Simd level, int B, const Kernel& kern) {
+    for (int round = 0; round < 40; ++round) {
+      const double t = 0.37 * round;  // before, during and after the gusts
+      Case c[8];
+      alignas(64) double x[idx::size * 8], rot[9 * 8], cmd[4 * 8], turb[3 * 8], fac[5 * 8], prof[8],
+          gust[3 * 8];
+      for (int l = 0; l < B; ++l) {
+        const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
+        c[l] = random_case(g, round * 8 + l);
+        for (int i = 0; i < idx::size; ++i) x[i * B + l] = c[l].x[i];
+        for (int r = 0; r < 4; ++r) cmd[r * B + l] = c[l].u.rotor_speed_cmd[r];
+        for (int i = 0; i < 3; ++i) turb[i * B + l] = c[l].u.turbulence[i];
+        const Factors& f = c[l].f;
+        const bool on[5] = {f.centripetal, f.gyro, f.drag, f.wind, f.rotor_inertia};
+        for (int i = 0; i < 5; ++i) fac[i * B + l] = on[i] ? 1.0 : 0.0;
+        prof[l] = plant.wind.profile_factor(c[l].x[idx::position + 1]);
+        gust[0 * B + l] = plant.wind.gust_speed(t);
+        gust[1 * B + l] = plant.wind.gust_speed(t + 0.5 * h);
+        gust[2 * B + l] = plant.wind.gust_speed(t + h);
+      }
+      // The kernel's profile (the batch's first stage and turbulence) is the scalar one.
+      double kernel_prof[8];
+      kern.profile(k, x + (idx::position + 1) * B, kernel_prof);
+      for (int l = 0; l < B; ++l)
+        ASSERT_TRUE(same(kernel_prof[l], prof[l]))
+            << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
+            << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
+            << prof[l];
+      const StepIO io{x, rot, cmd, turb, fac, prof, gust, t, h};
+      kern.step(k, io);
+      for (int l = 0; l < B; ++l) {
+        const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
+        const model::StateVector want = model::step(plant, c[l].f, t, c[l].x, c[l].u, h);
+        const Eigen::Matrix3d R = model::rotation_of(want);
+        const std::string where = what + ", " + simd_name(level) + " x" + std::to_string(B) +
+                                  ", round " + std::to_string(round) + ", lane " +
+                                  std::to_string(l);
+        for (int i = 0; i < idx::size; ++i)
+          ASSERT_TRUE(same(x[i * B + l], want[i]))
+              << where << ", x[" << i << "] " << x[i * B + l] << " vs " << want[i];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            ASSERT_TRUE(same(rot[(3 * i + j) * B + l], R(i, j))) << where << ", R" << i << j;
       }
     }
-  }
+  });
 }
 
 void check(const FlightConfig& cfg, const std::string& what) {
@@ -181,66 +193,56 @@ TEST(LockstepKernel, PowersGiveTheDrydenScalesOfTheScalarPath) {
   turb.w20 = 7.5;
   std::mt19937_64 g(11);
   std::uniform_real_distribution<double> altitude(-5.0, 400.0);
-  for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
-    if (!simd_supported(level)) continue;
-    for (const int B : {1, 2, 4, 8}) {
-      const Kernel kern = kernel(level, B);
-      ASSERT_NE(kern.pow, nullptr);
-      for (int round = 0; round < 200; ++round) {
-        double y[8], h_ft[8], base[8], power[2][8], exponent[2][8];
-        for (int l = 0; l < B; ++l) {
-          y[l] = altitude(g);
-          h_ft[l] = model::turbulence::altitude_ft(turb, y[l]);
-          base[l] = model::turbulence::altitude_base(h_ft[l]);
-          for (int e = 0; e < 2; ++e) exponent[e][l] = model::turbulence::kAltitudeExponents[e];
-        }
-        for (int e = 0; e < 2; ++e) kern.pow(base, exponent[e], power[e]);
-        for (int l = 0; l < B; ++l) {
-          const double pw[2] = {power[0][l], power[1][l]};
-          const auto got = model::turbulence::altitude_scales_of(turb, h_ft[l], pw);
-          const auto want = model::turbulence::altitude_scales(turb, y[l]);
-          const std::string where = std::string(simd_name(level)) + " x" + std::to_string(B) +
-                                    ", y " + std::to_string(y[l]);
-          ASSERT_TRUE(same(got.h_ft, want.h_ft)) << where;
-          ASSERT_TRUE(same(got.Lw, want.Lw)) << where;
-          ASSERT_TRUE(same(got.Luv, want.Luv)) << where << ": " << got.Luv << " vs " << want.Luv;
-          ASSERT_TRUE(same(got.sigma_w, want.sigma_w)) << where;
-          ASSERT_TRUE(same(got.sigma_uv, want.sigma_uv))
-              << where << ": " << got.sigma_uv << " vs " << want.sigma_uv;
-        }
+  for_each_kernel([&](Simd level, int B, const Kernel& kern) {
+    for (int round = 0; round < 200; ++round) {
+      double y[8], h_ft[8], base[8], power[2][8], exponent[2][8];
+      for (int l = 0; l < B; ++l) {
+        y[l] = altitude(g);
+        h_ft[l] = model::turbulence::altitude_ft(turb, y[l]);
+        base[l] = model::turbulence::altitude_base(h_ft[l]);
+        for (int e = 0; e < 2; ++e) exponent[e][l] = model::turbulence::kAltitudeExponents[e];
+      }
+      for (int e = 0; e < 2; ++e) kern.pow(base, exponent[e], power[e]);
+      for (int l = 0; l < B; ++l) {
+        const double pw[2] = {power[0][l], power[1][l]};
+        const auto got = model::turbulence::altitude_scales_of(turb, h_ft[l], pw);
+        const auto want = model::turbulence::altitude_scales(turb, y[l]);
+        const std::string where = std::string(simd_name(level)) + " x" + std::to_string(B) +
+                                  ", y " + std::to_string(y[l]);
+        ASSERT_TRUE(same(got.h_ft, want.h_ft)) << where;
+        ASSERT_TRUE(same(got.Lw, want.Lw)) << where;
+        ASSERT_TRUE(same(got.Luv, want.Luv)) << where << ": " << got.Luv << " vs " << want.Luv;
+        ASSERT_TRUE(same(got.sigma_w, want.sigma_w)) << where;
+        ASSERT_TRUE(same(got.sigma_uv, want.sigma_uv))
+            << where << ": " << got.sigma_uv << " vs " << want.sigma_uv;
       }
     }
-  }
+  });
 }
 
 // The vertical filter's series at the kernel's width: lanes whose sums stop after different
-// numbers of terms (x from 0 to just under kSeriesBelow, the usual dt / tau_w ~ 1e-4 among them)
-// each equal turbulence::moment_integrals bit for bit, on every level and width.
+// numbers of terms (x from 1e-8 to just under kSeriesBelow, and 0; the usual dt / tau_w is 3e-4 to
+// 3e-3) each equal turbulence::moment_integrals bit for bit, on every level and width.
 TEST(LockstepKernel, MomentsEqualTheScalarSeriesLaneByLane) {
   std::mt19937_64 g(12);
   std::uniform_real_distribution<double> decade(-8.0, std::log10(model::turbulence::kSeriesBelow));
-  for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
-    if (!simd_supported(level)) continue;
-    for (const int B : {1, 2, 4, 8}) {
-      const Kernel kern = kernel(level, B);
-      ASSERT_NE(kern.moments, nullptr);
-      for (int round = 0; round < 500; ++round) {
-        double x[8], i[3][8];
-        for (int l = 0; l < B; ++l) x[l] = std::pow(10.0, decade(g));
-        if (round == 0) x[0] = 0.0;
-        if (round == 1) x[B - 1] = std::nextafter(model::turbulence::kSeriesBelow, 0.0);
-        kern.moments(x, i[0], i[1], i[2]);
-        for (int l = 0; l < B; ++l) {
-          double want[3];
-          model::turbulence::moment_integrals(x[l], want[0], want[1], want[2]);
-          for (int n = 0; n < 3; ++n)
-            ASSERT_TRUE(same(i[n][l], want[n]))
-                << simd_name(level) << " x" << B << ", lane " << l << ", x " << x[l] << ": I" << n
-                << " " << i[n][l] << " vs " << want[n];
-        }
+  for_each_kernel([&](Simd level, int B, const Kernel& kern) {
+    for (int round = 0; round < 500; ++round) {
+      double x[8], i[3][8];
+      for (int l = 0; l < B; ++l) x[l] = std::pow(10.0, decade(g));
+      if (round == 0) x[0] = 0.0;
+      if (round == 1) x[B - 1] = std::nextafter(model::turbulence::kSeriesBelow, 0.0);
+      kern.moments(x, i[0], i[1], i[2]);
+      for (int l = 0; l < B; ++l) {
+        double want[3];
+        model::turbulence::moment_integrals(x[l], want[0], want[1], want[2]);
+        for (int n = 0; n < 3; ++n)
+          ASSERT_TRUE(same(i[n][l], want[n]))
+              << simd_name(level) << " x" << B << ", lane " << l << ", x " << x[l] << ": I" << n
+              << " " << i[n][l] << " vs " << want[n];
       }
     }
-  }
+  });
 }
 
 }  // namespace
