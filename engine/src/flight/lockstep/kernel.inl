@@ -12,13 +12,13 @@
 // No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
 // correctly rounded on every width; the only transcendental function here, the wind profile's
 // pow, is model::pow (quadmc/model/pow.hpp), the scalar path's own function, whose lanes compute
-// the same operations at every width. Branches of the scalar code are selects. Every
+// the same operations at every width. Branches of the scalar code are bit-mask selects. Every
 // configuration value is a lane of its own (Consts), so lanes of different samples share a batch.
 //
 // No inline symbol shared with other translation units is instantiated here: one built with
 // AVX-512 could be picked by the linker for the baseline code. The lane type and every function
 // live in the instruction set's own namespace, model::pow has internal linkage; besides it only
-// the builtins sqrt, fabs and bit_cast are used.
+// the builtins sqrt and memcpy and GCC's vector extensions are used.
 
 #include "kernel.hpp"
 #include "quadmc/model/dryden_series.hpp"
@@ -33,40 +33,60 @@ namespace {
 
 #define QL [[gnu::always_inline]] inline
 
-template <int B>
-struct alignas(8 * B) L {
-  double v[B];
+// The lane types are GCC vector extensions, in chunks of the instruction set's register width,
+// so every operation below is one vector instruction per chunk, whatever the vectoriser would
+// have made of a loop over an array. With plain arrays it left the motors' selects scalar (their
+// divisions moved under per-lane branches), and at SSE2 every mask built from `?:`: step<4> at
+// AVX2 took 1.8x the instructions it takes now (docs/performance.md, session 9). Elementwise
+// + - * / and the compares are IEEE operations per element, as in the scalar code. Chunks, not
+// one vector of B lanes: GCC lowers compares and selects wider than a register lane by lane.
+#if defined(__AVX512F__)
+inline constexpr int kRegisterLanes = 8;
+#elif defined(__AVX__)
+inline constexpr int kRegisterLanes = 4;
+#else
+inline constexpr int kRegisterLanes = 2;
+#endif
+
+template <class T, int B>
+struct Chunked {
+  static constexpr int N = B < kRegisterLanes ? B : kRegisterLanes;  // lanes per chunk
+  static constexpr int C = B / N;                                    // chunks
+  typedef T V __attribute__((vector_size(8 * N)));
+  V c[C];
+  QL T get(int i) const { return c[i / N][i % N]; }
+  QL void set(int i, T a) { c[i / N][i % N] = a; }
 };
 template <int B>
-struct alignas(8 * B) M {  // lane mask: all ones or zero
-  long long v[B];
-};
+using L = Chunked<double, B>;
+template <int B>
+using M = Chunked<long long, B>;  // lane mask: all ones or zero
+
+// r.c[j] = f(a.c[j], ...) for every chunk.
+#define QL_CHUNKS(R, expr)                       \
+  R r;                                           \
+  for (int j = 0; j < r.C; ++j) r.c[j] = (expr); \
+  return r
 
 template <int B>
 QL L<B> bc(double a) {
   L<B> r;
-  for (int i = 0; i < B; ++i) r.v[i] = a;
+  for (int i = 0; i < B; ++i) r.set(i, a);
   return r;
 }
 
-#define QL_BINARY(op)                                      \
-  template <int B>                                         \
-  QL L<B> operator op(const L<B>& a, const L<B>& b) {      \
-    L<B> r;                                                \
-    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b.v[i]; \
-    return r;                                              \
-  }                                                        \
-  template <int B>                                         \
-  QL L<B> operator op(double a, const L<B>& b) {           \
-    L<B> r;                                                \
-    for (int i = 0; i < B; ++i) r.v[i] = a op b.v[i];      \
-    return r;                                              \
-  }                                                        \
-  template <int B>                                         \
-  QL L<B> operator op(const L<B>& a, double b) {           \
-    L<B> r;                                                \
-    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b;      \
-    return r;                                              \
+#define QL_BINARY(op)                                 \
+  template <int B>                                    \
+  QL L<B> operator op(const L<B>& a, const L<B>& b) { \
+    QL_CHUNKS(L<B>, a.c[j] op b.c[j]);                \
+  }                                                   \
+  template <int B>                                    \
+  QL L<B> operator op(double a, const L<B>& b) {      \
+    return bc<B>(a) op b;                             \
+  }                                                   \
+  template <int B>                                    \
+  QL L<B> operator op(const L<B>& a, double b) {      \
+    return a op bc<B>(b);                             \
   }
 QL_BINARY(+)
 QL_BINARY(-)
@@ -74,18 +94,15 @@ QL_BINARY(*)
 QL_BINARY(/)
 #undef QL_BINARY
 
-#define QL_COMPARE(name, op)                                        \
-  template <int B>                                                  \
-  QL M<B> name(const L<B>& a, const L<B>& b) {                      \
-    M<B> r;                                                         \
-    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b.v[i] ? -1 : 0; \
-    return r;                                                       \
-  }                                                                 \
-  template <int B>                                                  \
-  QL M<B> name(const L<B>& a, double b) {                           \
-    M<B> r;                                                         \
-    for (int i = 0; i < B; ++i) r.v[i] = a.v[i] op b ? -1 : 0;      \
-    return r;                                                       \
+// A compare of vectors gives -1 (all ones) or 0 per element, as a vector of long long.
+#define QL_COMPARE(name, op)                   \
+  template <int B>                             \
+  QL M<B> name(const L<B>& a, const L<B>& b) { \
+    QL_CHUNKS(M<B>, a.c[j] op b.c[j]);         \
+  }                                            \
+  template <int B>                             \
+  QL M<B> name(const L<B>& a, double b) {      \
+    return name(a, bc<B>(b));                  \
   }
 QL_COMPARE(lt, <)
 QL_COMPARE(le, <=)
@@ -96,41 +113,55 @@ QL_COMPARE(eq, ==)
 
 template <int B>
 QL M<B> operator&(const M<B>& a, const M<B>& b) {
-  M<B> r;
-  for (int i = 0; i < B; ++i) r.v[i] = a.v[i] & b.v[i];
-  return r;
+  QL_CHUNKS(M<B>, a.c[j] & b.c[j]);
+}
+template <int B>
+QL M<B> operator|(const M<B>& a, const M<B>& b) {
+  QL_CHUNKS(M<B>, a.c[j] | b.c[j]);
+}
+template <int B>
+QL M<B> operator~(const M<B>& a) {
+  QL_CHUNKS(M<B>, ~a.c[j]);
 }
 
 template <int B>
 QL L<B> operator-(const L<B>& a) {
-  L<B> r;
-  for (int i = 0; i < B; ++i) r.v[i] = -a.v[i];
-  return r;
+  QL_CHUNKS(L<B>, -a.c[j]);
 }
 
-// m ? a : b, lane by lane.
+// The bits of a lane vector as 64-bit integers, and back.
+template <int B>
+QL M<B> bits(const L<B>& a) {
+  QL_CHUNKS(M<B>, reinterpret_cast<typename M<B>::V>(a.c[j]));
+}
+template <int B>
+QL L<B> from_bits(const M<B>& b) {
+  QL_CHUNKS(L<B>, reinterpret_cast<typename L<B>::V>(b.c[j]));
+}
+
+// m ? a : b, lane by lane, by bit masks: both sides are always computed and no lane branches.
 template <int B>
 QL L<B> sel(const M<B>& m, const L<B>& a, const L<B>& b) {
-  L<B> r;
-  for (int i = 0; i < B; ++i) r.v[i] = m.v[i] ? a.v[i] : b.v[i];
-  return r;
+  return from_bits<B>((bits(a) & m) | (bits(b) & ~m));
 }
 template <int B>
 QL L<B> sel(const M<B>& m, double a, const L<B>& b) {
   return sel(m, bc<B>(a), b);
 }
 
+// sqrt per lane, correctly rounded (-fno-math-errno: sqrtpd, no call).
 template <int B>
 QL L<B> sqrt(const L<B>& a) {
   L<B> r;
-  for (int i = 0; i < B; ++i) r.v[i] = __builtin_sqrt(a.v[i]);  // -fno-math-errno: sqrtsd/pd
+  for (int i = 0; i < B; ++i) r.set(i, __builtin_sqrt(a.get(i)));
   return r;
 }
+// fabs per lane: the sign bit cleared.
 template <int B>
 QL L<B> abs(const L<B>& a) {
-  L<B> r;
-  for (int i = 0; i < B; ++i) r.v[i] = __builtin_fabs(a.v[i]);
-  return r;
+  M<B> magnitude;
+  for (int i = 0; i < B; ++i) magnitude.set(i, 0x7fffffffffffffffLL);
+  return from_bits<B>(bits(a) & magnitude);
 }
 
 // std::max(a, 0.0) and std::min(a, 1.0) as libstdc++ writes them: (a < b) ? b : a, (b < a) ? b : a.
@@ -196,7 +227,7 @@ struct KL {
 
 template <int B>
 QL void load(const double* p, L<B>& a) {
-  for (int i = 0; i < B; ++i) a.v[i] = p[i];
+  __builtin_memcpy(a.c, p, sizeof a.c);
 }
 
 template <int B>
@@ -235,11 +266,13 @@ QL KL<B> lanes_of(const Consts& k) {
 // MeanWind::profile_factor: (y / y0)^p, 0 at y <= 0.
 template <int B>
 QL L<B> profile_factor(const L<B>& y, const L<B>& y0, const L<B>& p) {
-  L<B> ratio, r;
-  for (int i = 0; i < B; ++i) ratio.v[i] = y.v[i] / y0.v[i];
-  model::pow_lanes<B>(ratio.v, p.v, r.v);
-  for (int i = 0; i < B; ++i) r.v[i] = y.v[i] <= 0.0 ? 0.0 : r.v[i];
-  return r;
+  double ratio[B], exponent[B], power[B];
+  store(ratio, y / y0);
+  store(exponent, p);
+  model::pow_lanes<B>(ratio, exponent, power);
+  L<B> r;
+  load(power, r);
+  return sel(le(y, 0.0), 0.0, r);
 }
 
 // model::derivative (dynamics.cpp) for B lanes; `gust` is every lane's MeanWind::gust_speed(t).
@@ -345,7 +378,7 @@ QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& g
 
 template <int B>
 QL void store(double* p, const L<B>& a) {
-  for (int i = 0; i < B; ++i) p[i] = a.v[i];
+  __builtin_memcpy(p, a.c, sizeof a.c);
 }
 
 // model::step with RK4 (integrator.hpp rk4_step, then normalize_attitude and w >= 0), and the
@@ -399,19 +432,6 @@ void powers(const double* x, const double* p, double* out) {
   model::pow_lanes<B>(x, p, out);
 }
 
-// m ? a : b by bit masks: computing both sides always, so GCC keeps the lanes together (with ?:
-// it moves the division of a lane that stopped under a branch, one lane at a time).
-template <int B>
-QL L<B> blend(const M<B>& m, const L<B>& a, const L<B>& b) {
-  L<B> r;
-  for (int i = 0; i < B; ++i) {
-    const auto bits = (__builtin_bit_cast(long long, a.v[i]) & m.v[i]) |
-                      (__builtin_bit_cast(long long, b.v[i]) & ~m.v[i]);
-    r.v[i] = __builtin_bit_cast(double, bits);
-  }
-  return r;
-}
-
 // turbulence::moment_integrals' series for B lanes of x [B]: every lane performs the scalar
 // loop's operations, in its order, until its own stop (later iterations leave it unchanged).
 // Lanes with x >= kSeriesBelow (or NaN) take the closed forms there: the caller redoes them.
@@ -421,20 +441,18 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
   L<B> x, term = bc<B>(1.0), i0 = bc<B>(0.0), i1 = i0, i2 = i0;
   load(xp, x);
   M<B> on;
-  for (int i = 0; i < B; ++i) on.v[i] = -1;
+  for (int i = 0; i < B; ++i) on.set(i, -1);
   for (int k = 0; k < ts::kSeriesTerms; ++k) {
     const double k1 = k + 1, k2 = k + 2, k3 = k + 3;
     const L<B> tx = term * x, txx = tx * x;
-    i0 = blend(on, i0 + tx / k1, i0);
-    i1 = blend(on, i1 + txx / k2, i1);
-    i2 = blend(on, i2 + txx * x / k3, i2);
-    term = blend(on, term * (-2.0 * x / k1), term);
+    i0 = sel(on, i0 + tx / k1, i0);
+    i1 = sel(on, i1 + txx / k2, i1);
+    i2 = sel(on, i2 + txx * x / k3, i2);
+    term = sel(on, term * (-2.0 * x / k1), term);
     const M<B> tiny = lt(abs(term), ts::kSeriesTermTiny);
+    on = on & ~tiny;
     bool any = false;
-    for (int i = 0; i < B; ++i) {
-      on.v[i] = on.v[i] & ~tiny.v[i];
-      any = any || on.v[i] != 0;
-    }
+    for (int i = 0; i < B; ++i) any = any || on.get(i) != 0;
     if (!any) break;
   }
   store(i0p, i0);
@@ -442,6 +460,7 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
   store(i2p, i2);
 }
 
+#undef QL_CHUNKS
 #undef QL
 
 }  // namespace
