@@ -57,9 +57,15 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
                  const Eigen::Vector3d& desired) {
-  const FlightConfig& cfg = plant.cfg;
   model::Outputs out;
-  model::motor_outputs(cfg, x, u, out);
+  model::motor_outputs(plant.cfg, x, u, out);
+  fill_sample(s, plant, with_wind, t, x, R, u, desired, out);
+}
+
+void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
+                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
+                 const Eigen::Vector3d& desired, const model::Outputs& out) {
+  const FlightConfig& cfg = plant.cfg;
   s.t = t;
   s.state = &x;
   s.position = model::position(x);

@@ -21,5 +21,10 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
                  const Eigen::Vector3d& desired);
+// The same with the motors' voltages and currents already worked out: `motors` holds
+// model::motor_outputs(plant.cfg, x, u) (the lockstep kernel's, at its width).
+void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
+                 const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
+                 const Eigen::Vector3d& desired, const model::Outputs& motors);
 
 }  // namespace quadmc::flight::detail

@@ -3,7 +3,8 @@
 // the scalar path's own code (sample.hpp), and what a configuration's lanes share (the gust
 // speed, the turbulence draws, the reference, the desired velocity) once per group and step. The
 // turbulence filter's two costly parts, the scales' powers and the noise series, are the
-// kernel's too (Kernel::pow, Kernel::moments): the same operations at its width.
+// kernel's too (Kernel::pow, Kernel::moments): the same operations at its width, and so are the
+// motors' voltages and currents in the sample (StepIO::motor).
 #include "batch.hpp"
 
 #include <exception>
@@ -119,6 +120,7 @@ class Batch {
   Consts k_{};
   alignas(64) double x_[idx::size * kMaxLanes] = {};
   alignas(64) double rot_[9 * kMaxLanes] = {};
+  alignas(64) double motor_[8 * kMaxLanes] = {};
   alignas(64) double cmd_[kRotors * kMaxLanes] = {};
   alignas(64) double turb_[3 * kMaxLanes] = {};
   alignas(64) double fac_[5 * kMaxLanes] = {};
@@ -224,7 +226,8 @@ void Batch::fly() {
     }
   }
 
-  StepIO io{x_, rot_, cmd_, turb_, fac_, profile_, gust_, 0.0, dt};
+  StepIO io{x_, rot_, motor_, cmd_, turb_, fac_, profile_, gust_, 0.0, dt};
+  model::Outputs motors;  // a lane's motor outputs from the kernel
   for (long n = 0; n < n_steps; ++n) {
     int live = 0;
     for (int m = 0; m < members_; ++m) live += member_[m].live;
@@ -296,8 +299,13 @@ void Batch::fly() {
       out.end_time = t;
       if (!run.observers.empty()) {
         guarded(l, t, [&] {
+          // The ground holds no rotor speed, so the kernel's outputs are those of x.
+          for (int r = 0; r < kRotors; ++r) {
+            motors.motor_voltage[r] = motor_[r * B_ + l];
+            motors.motor_current[r] = motor_[(4 + r) * B_ + l];
+          }
           detail::fill_sample(sample_[l], *plan(l).plant, with_wind_[l], t, x, R_[l], u_[l],
-                              mem(l).desired);
+                              mem(l).desired, motors);
           for (Observer* o : run.observers) o->on_step(sample_[l]);
         });
         if (!alive_[l]) continue;

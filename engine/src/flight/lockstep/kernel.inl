@@ -275,6 +275,31 @@ QL L<B> profile_factor(const L<B>& y, const L<B>& y0, const L<B>& p) {
   return sel(le(y, 0.0), 0.0, r);
 }
 
+template <int B>
+struct MotorLanes {
+  L<B> voltage, current, accel;
+};
+
+// One rotor's motor (motor.cpp): model::bldc, or model::ideal, at rotor speed w and command wc.
+template <int B>
+QL MotorLanes<B> motor(const Consts& k, const KL<B>& c, const L<B>& w, const L<B>& wc) {
+  if (k.ideal) {
+    const L<B> w2 = (c.drag_torque_coeff * w) * w;
+    return {c.back_emf * w + ((c.ff_coeff * w) * w) / c.torque_constant, w2 / c.torque_constant,
+            bc<B>(0.0)};
+  }
+  const L<B> ff =
+      k.feedforward ? c.back_emf * wc + ((c.ff_coeff * wc) * wc) / c.torque_constant : bc<B>(0.0);
+  const L<B> u0 = ff + c.speed_kp * (wc - w);
+  const L<B> drag = (c.drag_torque_coeff * w) * abs(w);
+  const L<B> wd = (c.kr * (u0 - c.back_emf * w) - drag) / c.bldc_den;
+  const L<B> U = u0 - c.speed_kd * wd;
+  const M<B> in_range = ge(U, 0.0) & le(U, c.voltage_max);
+  const L<B> volt = sel(in_range, U, clamp0(U, c.voltage_max));
+  const L<B> amp = (volt - c.back_emf * w) / c.resistance;
+  return {volt, amp, sel(in_range, wd, (c.torque_constant * amp - drag) / c.rotor_inertia)};
+}
+
 // model::derivative (dynamics.cpp) for B lanes; `gust` is every lane's MeanWind::gust_speed(t).
 // `profile_at`: the wind profile factor of every lane's altitude when known (else worked out).
 template <int B>
@@ -290,26 +315,9 @@ QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& g
   const L<B>* Om = x + 10;
   const L<B>* w = x + 13;
 
-  // Motors (motor.cpp: bldc, or ideal): only the rotor accelerations are needed here.
+  // Motors: only the rotor accelerations are needed here.
   L<B> w_dot[4];
-  for (int r = 0; r < 4; ++r) {
-    if (k.ideal) {
-      w_dot[r] = bc<B>(0.0);
-      continue;
-    }
-    const L<B>& wr = w[r];
-    const L<B>& wc = cmd[r];
-    const L<B> ff =
-        k.feedforward ? c.back_emf * wc + ((c.ff_coeff * wc) * wc) / c.torque_constant : bc<B>(0.0);
-    const L<B> u0 = ff + c.speed_kp * (wc - wr);
-    const L<B> drag = (c.drag_torque_coeff * wr) * abs(wr);
-    const L<B> wd = (c.kr * (u0 - c.back_emf * wr) - drag) / c.bldc_den;
-    const L<B> U = u0 - c.speed_kd * wd;
-    const M<B> in_range = ge(U, 0.0) & le(U, c.voltage_max);
-    const L<B> volt = sel(in_range, U, clamp0(U, c.voltage_max));
-    const L<B> amp = (volt - c.back_emf * wr) / c.resistance;
-    w_dot[r] = sel(in_range, wd, (c.torque_constant * amp - drag) / c.rotor_inertia);
-  }
+  for (int r = 0; r < 4; ++r) w_dot[r] = motor(k, c, w[r], cmd[r]).accel;
 
   // Forces, body frame.
   const L<B>& m = c.mass;
@@ -416,6 +424,12 @@ template <int B>
   for (int i = 0; i < 17; ++i) store(io.x + i * B, x.x[i]);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) store(io.rotation + (3 * i + j) * B, R.r[i][j]);
+  // model::motor_outputs at the new state, for the observers' sample.
+  for (int r = 0; r < 4; ++r) {
+    const MotorLanes<B> out = motor(k, c, x.x[13 + r], cmd[r]);
+    store(io.motor + r * B, out.voltage);
+    store(io.motor + (4 + r) * B, out.current);
+  }
 }
 
 template <int B>

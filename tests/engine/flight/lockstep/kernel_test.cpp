@@ -4,8 +4,9 @@
 // part (the renormalisation's sign), an unnormalised quaternion, rotor speeds slightly below zero
 // (the clip) and far above the command (voltage saturation at 0 and at the maximum), zero wind,
 // feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width;
-// the kernel's wind profile (Kernel::profile) against MeanWind::profile_factor too, and its
-// powers (Kernel::pow) and series (Kernel::moments) against the Dryden filter's own.
+// the motors' outputs at the new state against model::motor_outputs, the kernel's wind profile
+// (Kernel::profile) against MeanWind::profile_factor, and its powers (Kernel::pow) and series
+// (Kernel::moments) against the Dryden filter's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "../engine/src/flight/lockstep/consts.hpp"
+#include "quadmc/model/dynamics.hpp"
 #include "quadmc/model/rotation.hpp"
 #include "quadmc/model/step.hpp"
 #include "quadmc/model/turbulence.hpp"
@@ -89,8 +91,8 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
     for (int round = 0; round < 40; ++round) {
       const double t = 0.37 * round;  // before, during and after the gusts
       Case c[8];
-      alignas(64) double x[idx::size * 8], rot[9 * 8], cmd[4 * 8], turb[3 * 8], fac[5 * 8], prof[8],
-          gust[3 * 8];
+      alignas(64) double x[idx::size * 8], rot[9 * 8], motor[8 * 8], cmd[4 * 8], turb[3 * 8],
+          fac[5 * 8], prof[8], gust[3 * 8];
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
         c[l] = random_case(g, round * 8 + l);
@@ -113,7 +115,7 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
             << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
             << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
             << prof[l];
-      const StepIO io{x, rot, cmd, turb, fac, prof, gust, t, h};
+      const StepIO io{x, rot, motor, cmd, turb, fac, prof, gust, t, h};
       kern.step(k, io);
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
@@ -128,6 +130,16 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
             ASSERT_TRUE(same(rot[(3 * i + j) * B + l], R(i, j))) << where << ", R" << i << j;
+        model::Outputs out;
+        model::motor_outputs(cfgs[static_cast<std::size_t>(l) % cfgs.size()], want, c[l].u, out);
+        for (int r = 0; r < kRotors; ++r) {
+          ASSERT_TRUE(same(motor[r * B + l], out.motor_voltage[r]))
+              << where << ", voltage " << r << ": " << motor[r * B + l] << " vs "
+              << out.motor_voltage[r];
+          ASSERT_TRUE(same(motor[(4 + r) * B + l], out.motor_current[r]))
+              << where << ", current " << r << ": " << motor[(4 + r) * B + l] << " vs "
+              << out.motor_current[r];
+        }
       }
     }
   });
