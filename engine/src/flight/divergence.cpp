@@ -7,19 +7,21 @@
 namespace quadmc::flight {
 namespace {
 
-// |v| > limit, with the square root only near or past the limit. sqrt is correctly rounded and
-// monotone, so |v|^2 < limit^2 (1 - 4 eps) implies |v| < limit: the verdict is the one of
-// comparing the norm, bit for bit, at a third of the cost per step. Strictly less, so an
-// overflowed |v|^2 (inf, whose norm is inf) always takes the norm; so does a negative limit.
+// |v| > limit, with the square root only near or past the limit: the verdict is the one of
+// comparing the norm, bit for bit, at a third of the cost per step. An overflowed |v|^2 (inf,
+// whose norm is inf) always takes the norm; so does a negative limit.
 bool exceeds(const Eigen::Vector3d& v, double limit, double& norm) {
-  const double sq = v.squaredNorm();
-  if (limit >= 0.0 && sq < (limit * limit) * (1.0 - 4.0 * std::numeric_limits<double>::epsilon()))
-    return false;
+  if (v.squaredNorm() < quick_limit_sq(limit)) return false;
   norm = v.norm();
   return norm > limit;
 }
 
 }  // namespace
+
+double quick_limit_sq(double limit) {
+  return limit >= 0.0 ? (limit * limit) * (1.0 - 4.0 * std::numeric_limits<double>::epsilon())
+                      : -std::numeric_limits<double>::infinity();
+}
 
 Verdict check_divergence(const model::StateVector& x, const Limits& limits) {
   return check_divergence(x, model::rotation_of(x), limits);

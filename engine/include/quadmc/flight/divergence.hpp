@@ -15,6 +15,12 @@ struct Verdict {
   double value = 0.0;     // the offending value
 };
 
+// The squared norm below which |v| is certainly within `limit` (|v|^2 < limit^2 (1 - 4 eps)
+// implies |v| < limit, sqrt being correctly rounded and monotone); -inf for a negative limit,
+// so nothing passes. check_divergence takes the norm only at or past it, and the lockstep
+// kernel's quick pass (StepIO::fine) compares with it.
+double quick_limit_sq(double limit);
+
 // R: the rotation of x (model::rotation_of), which the flight loop has at hand.
 Verdict check_divergence(const model::StateVector& x, const Eigen::Matrix3d& R,
                          const Limits& limits);

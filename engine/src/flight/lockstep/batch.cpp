@@ -121,6 +121,8 @@ class Batch {
   alignas(64) double x_[idx::size * kMaxLanes] = {};
   alignas(64) double rot_[9 * kMaxLanes] = {};
   alignas(64) double motor_[8 * kMaxLanes] = {};
+  alignas(64) double fine_[kMaxLanes] = {};
+  alignas(64) double limit_sq_[3 * kMaxLanes] = {};
   alignas(64) double cmd_[kRotors * kMaxLanes] = {};
   alignas(64) double turb_[3 * kMaxLanes] = {};
   alignas(64) double fac_[5 * kMaxLanes] = {};
@@ -210,6 +212,10 @@ void Batch::fly() {
     alive_[l] = l < n_;
     if (l >= n_) continue;
     ++mem(l).live;
+    const Limits& lim = run_[l]->limits;
+    limit_sq_[0 * B_ + l] = quick_limit_sq(lim.max_speed);
+    limit_sq_[1 * B_ + l] = quick_limit_sq(lim.max_rate);
+    limit_sq_[2 * B_ + l] = quick_limit_sq(lim.max_distance);
     const Factors& f = run_[l]->factors;
     fac_[0 * B_ + l] = f.centripetal ? 1.0 : 0.0;
     fac_[1 * B_ + l] = f.gyro ? 1.0 : 0.0;
@@ -226,7 +232,7 @@ void Batch::fly() {
     }
   }
 
-  StepIO io{x_, rot_, motor_, cmd_, turb_, fac_, profile_, gust_, 0.0, dt};
+  StepIO io{x_, rot_, motor_, fine_, limit_sq_, cmd_, turb_, fac_, profile_, gust_, 0.0, dt};
   model::Outputs motors;  // a lane's motor outputs from the kernel
   for (long n = 0; n < n_steps; ++n) {
     int live = 0;
@@ -292,7 +298,10 @@ void Batch::fly() {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) R_[l](i, j) = rot_[(3 * i + j) * B_ + l];
       }
-      Verdict verdict = check_divergence(x, R_[l], run.limits);
+      // The kernel's quick pass (of the state before a ground hold) stands for the check.
+      Verdict verdict;
+      if (contact == Contact::on_ground || fine_[l] == 0.0)
+        verdict = check_divergence(x, R_[l], run.limits);
       if (verdict.status == Status::ok && contact == Contact::touched_down) {
         verdict = {Status::crashed, "altitude after lift-off [m]", x[idx::position + 1]};
       }

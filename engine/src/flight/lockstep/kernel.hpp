@@ -40,6 +40,8 @@ struct StepIO {
   double* x;                 // [17][B] in: state at t; out: after the step, normalised, w >= 0
   double* rotation;          // [9][B] out: rotation_of(x_out), R(i, j) at [3 i + j]
   double* motor;             // [8][B] out: motor_outputs(x_out, command): voltages, then currents
+  double* fine;              // [B] out: 1 if check_divergence(x_out) certainly passes, else 0
+  const double* limit_sq;    // [3][B] quick_limit_sq of max_speed, max_rate, max_distance
   const double* command;     // [4][B] held rotor speed commands
   const double* turbulence;  // [3][B] held turbulent wind, inertial
   const double* factors;     // [5][B] 0/1: centripetal, gyro, drag, wind, rotor_inertia

@@ -424,6 +424,19 @@ template <int B>
   for (int i = 0; i < 17; ++i) store(io.x + i * B, x.x[i]);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) store(io.rotation + (3 * i + j) * B, R.r[i][j]);
+  // check_divergence's quick pass (divergence.cpp): a finite state, |V|^2, |Omega|^2 and |xi|^2
+  // under quick_limit_sq, and R(1, 1) >= 0. A lane that passes would get Status::ok; for any
+  // other the caller runs check_divergence itself.
+  M<B> fine = ge(R.r[1][1], 0.0);
+  for (int i = 0; i < 17; ++i) fine = fine & eq(x.x[i] - x.x[i], 0.0);  // inf - inf, NaN: NaN
+  const int vector_at[3] = {3, 10, 0};                                  // V, Omega, xi
+  for (int v = 0; v < 3; ++v) {
+    const L<B>* a = x.x + vector_at[v];
+    L<B> limit_sq;
+    load(io.limit_sq + v * B, limit_sq);
+    fine = fine & lt((a[0] * a[0] + a[1] * a[1]) + a[2] * a[2], limit_sq);
+  }
+  store(io.fine, sel(fine, 1.0, bc<B>(0.0)));
   // model::motor_outputs at the new state, for the observers' sample.
   for (int r = 0; r < 4; ++r) {
     const MotorLanes<B> out = motor(k, c, x.x[13 + r], cmd[r]);

@@ -4,17 +4,20 @@
 // part (the renormalisation's sign), an unnormalised quaternion, rotor speeds slightly below zero
 // (the clip) and far above the command (voltage saturation at 0 and at the maximum), zero wind,
 // feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width;
-// the motors' outputs at the new state against model::motor_outputs, the kernel's wind profile
-// (Kernel::profile) against MeanWind::profile_factor, and its powers (Kernel::pow) and series
-// (Kernel::moments) against the Dryden filter's own.
+// also the motors' outputs at the new state against model::motor_outputs, the quick divergence
+// pass against check_divergence, the kernel's wind profile (Kernel::profile) against
+// MeanWind::profile_factor, and its powers (Kernel::pow) and series (Kernel::moments) against the
+// Dryden filter's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <string>
 
 #include "../engine/src/flight/lockstep/consts.hpp"
+#include "quadmc/flight/divergence.hpp"
 #include "quadmc/model/dynamics.hpp"
 #include "quadmc/model/rotation.hpp"
 #include "quadmc/model/step.hpp"
@@ -87,12 +90,14 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
   }
   std::mt19937_64 g(7);
   const double h = cfgs[0].integrator.dt;
+  int passed = 0, caught = 0;  // lanes of tight limits the quick pass passed and failed
   for_each_kernel([&](Simd level, int B, const Kernel& kern) {
     for (int round = 0; round < 40; ++round) {
       const double t = 0.37 * round;  // before, during and after the gusts
       Case c[8];
-      alignas(64) double x[idx::size * 8], rot[9 * 8], motor[8 * 8], cmd[4 * 8], turb[3 * 8],
-          fac[5 * 8], prof[8], gust[3 * 8];
+      alignas(64) double x[idx::size * 8], rot[9 * 8], motor[8 * 8], fine[8], limit_sq[3 * 8],
+          cmd[4 * 8], turb[3 * 8], fac[5 * 8], prof[8], gust[3 * 8];
+      Limits limits[8];
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
         c[l] = random_case(g, round * 8 + l);
@@ -103,6 +108,10 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
         const bool on[5] = {f.centripetal, f.gyro, f.drag, f.wind, f.rotor_inertia};
         for (int i = 0; i < 5; ++i) fac[i * B + l] = on[i] ? 1.0 : 0.0;
         prof[l] = plant.wind.profile_factor(c[l].x[idx::position + 1]);
+        if (l % 3 == 1) limits[l] = {4.0, 2.5, 5.0};     // about half the random states exceed them
+        if (l % 3 == 2) limits[l] = {-1.0, 100.0, 1e4};  // always the full check
+        const double lim[3] = {limits[l].max_speed, limits[l].max_rate, limits[l].max_distance};
+        for (int v = 0; v < 3; ++v) limit_sq[v * B + l] = quick_limit_sq(lim[v]);
         gust[0 * B + l] = plant.wind.gust_speed(t);
         gust[1 * B + l] = plant.wind.gust_speed(t + 0.5 * h);
         gust[2 * B + l] = plant.wind.gust_speed(t + h);
@@ -115,7 +124,7 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
             << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
             << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
             << prof[l];
-      const StepIO io{x, rot, motor, cmd, turb, fac, prof, gust, t, h};
+      const StepIO io{x, rot, motor, fine, limit_sq, cmd, turb, fac, prof, gust, t, h};
       kern.step(k, io);
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
@@ -130,6 +139,11 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
             ASSERT_TRUE(same(rot[(3 * i + j) * B + l], R(i, j))) << where << ", R" << i << j;
+        // The quick pass is check_divergence's verdict wherever no norm is within 4 eps of its
+        // limit (never, in random states) and no limit is negative.
+        const bool ok = check_divergence(want, R, limits[l]).status == Status::ok;
+        ASSERT_EQ(fine[l], ok && l % 3 != 2 ? 1.0 : 0.0) << where << ", quick divergence pass";
+        if (l % 3 == 1) ++(ok ? passed : caught);
         model::Outputs out;
         model::motor_outputs(cfgs[static_cast<std::size_t>(l) % cfgs.size()], want, c[l].u, out);
         for (int r = 0; r < kRotors; ++r) {
@@ -143,6 +157,8 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
       }
     }
   });
+  EXPECT_GT(passed, 0) << what;
+  EXPECT_GT(caught, 0) << what;
 }
 
 void check(const FlightConfig& cfg, const std::string& what) {
@@ -165,6 +181,39 @@ TEST(LockstepKernel, MotorVariantsToo) {
   calm.wind.initial_speed = 0.0;
   calm.wind.gusts.clear();
   check(calm, "no mean wind");
+}
+
+// A lane whose state is not finite never passes the quick divergence check, whichever element
+// it is and whatever the others hold.
+TEST(LockstepKernel, TheQuickDivergencePassFailsEveryNonFiniteLane) {
+  const FlightConfig cfg;
+  const model::Plant plant(cfg);
+  Consts k{};
+  for (int l = 0; l < kMaxLanes; ++l) set_lane(k, l, cfg, plant);
+  const double bad[] = {std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity(),
+                        std::numeric_limits<double>::quiet_NaN()};
+  for_each_kernel([&](Simd level, int B, const Kernel& kern) {
+    for (int i = 0; i < idx::size; ++i) {
+      for (const double b : bad) {
+        alignas(64) double x[idx::size * 8], rot[9 * 8], motor[8 * 8], fine[8], limit_sq[3 * 8],
+            cmd[4 * 8] = {}, turb[3 * 8] = {}, fac[5 * 8], prof[8] = {}, gust[3 * 8] = {};
+        const model::StateVector hover = model::initial_state();
+        for (int l = 0; l < B; ++l) {
+          for (int j = 0; j < idx::size; ++j) x[j * B + l] = hover[j];
+          for (int v = 0; v < 3; ++v) limit_sq[v * B + l] = quick_limit_sq(100.0);
+          for (int f = 0; f < 5; ++f) fac[f * B + l] = 1.0;
+        }
+        const int lane = (i + 1) % B;
+        x[i * B + lane] = b;
+        kern.step(k, {x, rot, motor, fine, limit_sq, cmd, turb, fac, prof, gust, 0.0, 1e-3});
+        for (int l = 0; l < B; ++l)
+          ASSERT_EQ(fine[l], l == lane ? 0.0 : 1.0)
+              << simd_name(level) << " x" << B << ", x[" << i << "] = " << b << " in lane " << lane
+              << ", lane " << l;
+      }
+    }
+  });
 }
 
 // Lanes of different samples in one batch: every value the kernel reads differs from lane to
