@@ -1,10 +1,10 @@
-// One lockstep batch: the kernel steps every lane; what is not in the kernel (controller,
-// turbulence filter, ground contact, checks, the per-step sample, observers) runs lane by lane on
-// the scalar path's own code (sample.hpp), and what a configuration's lanes share (the gust
-// speed, the turbulence draws, the reference, the desired velocity) once per group and step. The
-// turbulence filter's two costly parts, the scales' powers and the noise series, are the
-// kernel's too (Kernel::pow, Kernel::moments): the same operations at its width, and so are the
-// motors' voltages and currents in the sample (StepIO::motor).
+// One lockstep batch: the kernel steps every lane and works out, at its width, the Dryden filter
+// (Kernel::turbulence; the scales' powers by Kernel::pow), the sample's motor outputs
+// (StepIO::motor) and the divergence checks' quick pass (StepIO::fine). The rest (controller,
+// the Dryden scales' memo, ground contact, the full checks, the rest of the per-step sample,
+// observers) runs lane by lane on the scalar path's own code (sample.hpp), and what a
+// configuration's lanes share (the gust speed, the turbulence draws, the reference, the desired
+// velocity) once per group and step.
 #include "batch.hpp"
 
 #include <exception>
@@ -74,6 +74,15 @@ class Batch {
 
  private:
   void turbulence(double dt);
+  void set_altitude(int l, const model::turbulence::AltitudeScales& a) {
+    altitude_[l] = a;
+    const double v[4] = {a.Lw, a.Luv, a.sigma_w, a.sigma_uv};
+    for (int i = 0; i < 4; ++i) alt_[i * B_ + l] = v[i];
+  }
+  void set_rotation(int l) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) rot_[(3 * i + j) * B_ + l] = R_[l](i, j);
+  }
   double& X(int i, int l) { return x_[i * B_ + l]; }
   Member& mem(int l) { return member_[mem_[l]]; }
   const GroupPlan& plan(int l) { return *member_[mem_[l]].plan; }
@@ -133,24 +142,25 @@ class Batch {
   model::Inputs u_[kMaxLanes];
   control::ControllerState cs_[kMaxLanes];
   GroundState ground_[kMaxLanes];
-  model::turbulence::State ts_[kMaxLanes];
   model::turbulence::AltitudeScales altitude_[kMaxLanes];
-  model::turbulence::Scales scales_[kMaxLanes];
+  // The kernel's filter: AltitudeScales Lw, Luv, sigma_w, sigma_uv, the step's normals and the
+  // filter's state u, v, w1, w2, each [4][lane].
+  alignas(64) double alt_[4 * kMaxLanes] = {};
+  alignas(64) double normals_[4 * kMaxLanes] = {};
+  alignas(64) double tstate_[4 * kMaxLanes] = {};
   // The Dryden scales' powers: base [lane], exponents and results [kAltitudeExponents][lane].
   double h_ft_[kMaxLanes] = {}, power_base_[kMaxLanes] = {};
   double power_exponent_[2][kMaxLanes] = {}, power_[2][kMaxLanes] = {};
   bool altitude_moved_[kMaxLanes] = {};
-  // The vertical filter's series: x = dt / tau_w [lane] and I_0, I_1, I_2 [n][lane].
-  double series_x_[kMaxLanes] = {}, moment_[3][kMaxLanes] = {};
   StepSample sample_[kMaxLanes];
   bool with_wind_[kMaxLanes] = {};
   bool alive_[kMaxLanes] = {};
 };
 
-// Every flying lane's turbulence for the step of length dt: turbulence::scales(p, y, airspeed,
-// memo), step() and inertial() as the scalar loop calls them, but with the scales' two powers
-// (of every lane whose altitude moved) and the vertical filter's series worked out for all lanes
-// at once by the kernel's instruction set: the same operations, lane by lane.
+// Every lane's turbulence for the step of length dt: the Dryden scales of every flying lane
+// whose altitude moved (turbulence::scales' memo, with the two powers worked out for all lanes
+// at once by the kernel's instruction set), then the filter itself by the kernel
+// (Kernel::turbulence: scales, step and inertial, the same operations lane by lane).
 void Batch::turbulence(double dt) {
   namespace tb = model::turbulence;
   bool moved = false;
@@ -166,29 +176,15 @@ void Batch::turbulence(double dt) {
   if (moved)
     for (int e = 0; e < 2; ++e) kernel_.pow(power_base_, power_exponent_[e], power_[e]);
   for (int l = 0; l < B_; ++l) {
-    series_x_[l] = 0.0;  // a lane with nothing to work out
-    if (l >= n_ || !alive_[l]) continue;
-    const Turbulence& turbulence = cfg(l).wind.turbulence;
     if (altitude_moved_[l]) {
       const double power[2] = {power_[0][l], power_[1][l]};
-      altitude_[l] = tb::altitude_scales_of(turbulence, h_ft_[l], power);
+      set_altitude(l, tb::altitude_scales_of(cfg(l).wind.turbulence, h_ft_[l], power));
     }
-    // MeanWind::at(t, y), its profile factor worked out by the kernel.
-    const Eigen::Vector3d mean = (mem(l).gust[0] * profile_[l]) * plan(l).plant->wind.direction();
-    const Eigen::Vector3d v_rel = R_[l] * model::velocity_body(xs_[l]) - mean;
-    scales_[l] = tb::scales(altitude_[l], turbulence, v_rel.norm());
-    series_x_[l] = dt / scales_[l].tau_w;
+    for (int i = 0; i < tb::kNormalsPerStep; ++i) normals_[i * B_ + l] = mem(l).normals[i];
   }
-  kernel_.moments(series_x_, moment_[0], moment_[1], moment_[2]);
-  for (int l = 0; l < n_; ++l) {
-    if (!alive_[l]) continue;
-    double moments[3] = {moment_[0][l], moment_[1][l], moment_[2][l]};
-    if (!(series_x_[l] < tb::kSeriesBelow))  // the closed forms, not the series
-      tb::moment_integrals(series_x_[l], moments[0], moments[1], moments[2]);
-    ts_[l] = tb::step(ts_[l], scales_[l], dt, mem(l).normals, moments);
-    u_[l].turbulence = tb::inertial(ts_[l], scales_[l], plan(l).plant->wind.direction());
-    for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = u_[l].turbulence[i];
-  }
+  kernel_.turbulence(k_, {x_, rot_, gust_, profile_, alt_, normals_, tstate_, turb_, dt});
+  for (int l = 0; l < n_; ++l)
+    for (int i = 0; i < 3; ++i) u_[l].turbulence[i] = turb_[i * B_ + l];
 }
 
 void Batch::fly() {
@@ -207,8 +203,13 @@ void Batch::fly() {
     xs_[l] = model::initial_state();
     scatter(l);
     R_[l] = model::rotation_of(xs_[l]);
+    set_rotation(l);
     ground_[l].rest_pose = xs_[l];
-    ts_[l] = mem(l).ts0;
+    const model::turbulence::State& ts0 = mem(l).ts0;
+    const double s0[4] = {ts0.u, ts0.v, ts0.w1, ts0.w2};
+    for (int i = 0; i < 4; ++i) tstate_[i * B_ + l] = s0[i];
+    // Finite scales for a lane that never flies (the kernel works out every lane).
+    if (turbulent) set_altitude(l, model::turbulence::altitude_scales(cfg(l).wind.turbulence, 0.0));
     alive_[l] = l < n_;
     if (l >= n_) continue;
     ++mem(l).live;
@@ -294,6 +295,7 @@ void Batch::fly() {
       if (contact == Contact::on_ground) {
         scatter(l);
         R_[l] = model::rotation_of(x);
+        set_rotation(l);
       } else {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) R_[l](i, j) = rot_[(3 * i + j) * B_ + l];

@@ -38,6 +38,7 @@ void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::
   for (int i = 0; i < 3; ++i) k.direction[i][l] = plant.wind.direction()[i];
   k.profile_ref_altitude[l] = cfg.wind.profile_ref_altitude;
   k.profile_exponent[l] = cfg.wind.profile_exponent;
+  k.min_airspeed[l] = cfg.wind.turbulence.min_airspeed;
 }
 
 lockstep::Consts lockstep::consts_of(const FlightConfig& cfg, const model::Plant& plant) {

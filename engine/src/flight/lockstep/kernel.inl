@@ -487,6 +487,77 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
   store(i2p, i2);
 }
 
+// The Dryden filter of B lanes (see TurbulenceIO): turbulence.cpp's scales(a, p, airspeed),
+// step(s, sc, dt, normals) and inertial(s, sc, e_w), operation by operation. Only glibc's exp
+// and expm1 are called lane by lane: the scalar path calls them, and they have no lane form with
+// the same bits. tau_v is tau_u (scales() sets both from Luv), so step()'s second exp and expm1
+// (tau_v != tau_u, only when NaN) would repeat the first ones' operations and bits.
+template <int B>
+void turbulence(const Consts& k, const TurbulenceIO& io) {
+  L<B> R[3][3], V[3], gust, profile, dir[3], min_airspeed, alt[4], n[4], st[4];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) load(io.rotation + (3 * i + j) * B, R[i][j]);
+  for (int i = 0; i < 3; ++i) load(io.x + (3 + i) * B, V[i]);
+  load(io.gust, gust);
+  load(io.profile, profile);
+  for (int i = 0; i < 3; ++i) load(k.direction[i], dir[i]);
+  load(k.min_airspeed, min_airspeed);
+  for (int i = 0; i < 4; ++i) {
+    load(io.altitude + i * B, alt[i]);
+    load(io.normals + i * B, n[i]);
+    load(io.state + i * B, st[i]);
+  }
+  const L<B>&Lw = alt[0], &Luv = alt[1], &sigma_w = alt[2], &sigma_uv = alt[3];
+  // The airspeed: |R v - mean wind|, Eigen's R * v and norm (the header of this file).
+  const L<B> gp = gust * profile;
+  const L<B> rel[3] = {((R[0][0] * V[0] + R[0][1] * V[1]) + R[0][2] * V[2]) - gp * dir[0],
+                       ((R[1][0] * V[0] + R[1][1] * V[1]) + R[1][2] * V[2]) - gp * dir[1],
+                       (R[2][0] * V[0] + (R[2][1] * V[1] + R[2][2] * V[2])) - gp * dir[2]};
+  const L<B> airspeed = sqrt((rel[0] * rel[0] + rel[1] * rel[1]) + rel[2] * rel[2]);
+  // scales(): V = std::max(airspeed, min_airspeed), tau = L / V.
+  const L<B> speed = sel(lt(airspeed, min_airspeed), min_airspeed, airspeed);
+  const L<B> tau_u = Luv / speed, tau_w = Lw / speed;
+  // step(): first order, the exact OU update.
+  const double dt = io.dt;
+  const L<B> arg_a = (-dt) / tau_u, arg_b = (-2.0 * dt) / tau_u;
+  const L<B> x = dt / tau_w, arg_w = -x;
+  L<B> au, em, aw;
+  for (int i = 0; i < B; ++i) {
+    au.set(i, __builtin_exp(arg_a.get(i)));
+    em.set(i, __builtin_expm1(arg_b.get(i)));
+    aw.set(i, __builtin_exp(arg_w.get(i)));
+  }
+  const L<B> bu = sqrt(-em);
+  const L<B> u = au * st[0] + bu * n[0], v = au * st[1] + bu * n[1];
+  // Second order: the noise covariance's series (its closed forms where x >= kSeriesBelow).
+  double xs[B], m[3][B];
+  store(xs, x);
+  moments<B>(xs, m[0], m[1], m[2]);
+  for (int i = 0; i < B; ++i)
+    if (!(xs[i] < model::turbulence::kSeriesBelow))
+      model::turbulence::moment_integrals(xs[i], m[0][i], m[1][i], m[2][i]);
+  L<B> i0, i1, i2;
+  load(m[0], i0);
+  load(m[1], i1);
+  load(m[2], i2);
+  const L<B> l11 = sqrt(i2);
+  const L<B> l21 = i1 / l11;
+  const L<B> l22 = sqrt(max0(i0 - l21 * l21));
+  const L<B> w1 = aw * (st[2] + x * st[3]) + l11 * n[2];
+  const L<B> w2 = (aw * st[3] + l21 * n[2]) + l22 * n[3];
+  store(io.state + 0 * B, u);
+  store(io.state + 1 * B, v);
+  store(io.state + 2 * B, w1);
+  store(io.state + 3 * B, w2);
+  // components() and inertial(): c0 e_w + c1 (e_w.z, 0, -e_w.x) + c2 e_y.
+  const double sqrt3 = __builtin_sqrt(3.0);
+  const L<B> c0 = sigma_uv * u, c1 = sigma_uv * v;
+  const L<B> c2 = sigma_w * ((1.0 - sqrt3) * w1 + sqrt3 * w2);
+  store(io.turbulence + 0 * B, (c0 * dir[0] + c1 * dir[2]) + c2 * 0.0);
+  store(io.turbulence + 1 * B, (c0 * dir[1] + c1 * 0.0) + c2 * 1.0);
+  store(io.turbulence + 2 * B, (c0 * dir[2] + c1 * (-dir[0])) + c2 * 0.0);
+}
+
 #undef QL_CHUNKS
 #undef QL
 
@@ -495,13 +566,13 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
 Kernel kernel(int lanes) {
   switch (lanes) {
     case 1:
-      return {&step<1>, &profile<1>, &powers<1>, &moments<1>};
+      return {&step<1>, &profile<1>, &powers<1>, &moments<1>, &turbulence<1>};
     case 2:
-      return {&step<2>, &profile<2>, &powers<2>, &moments<2>};
+      return {&step<2>, &profile<2>, &powers<2>, &moments<2>, &turbulence<2>};
     case 4:
-      return {&step<4>, &profile<4>, &powers<4>, &moments<4>};
+      return {&step<4>, &profile<4>, &powers<4>, &moments<4>, &turbulence<4>};
     case 8:
-      return {&step<8>, &profile<8>, &powers<8>, &moments<8>};
+      return {&step<8>, &profile<8>, &powers<8>, &moments<8>, &turbulence<8>};
     default:
       return {};
   }

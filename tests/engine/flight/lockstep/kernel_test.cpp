@@ -6,8 +6,8 @@
 // feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width;
 // also the motors' outputs at the new state against model::motor_outputs, the quick divergence
 // pass against check_divergence, the kernel's wind profile (Kernel::profile) against
-// MeanWind::profile_factor, and its powers (Kernel::pow) and series (Kernel::moments) against the
-// Dryden filter's own.
+// MeanWind::profile_factor, and its Dryden filter (Kernel::turbulence), powers (Kernel::pow) and
+// series (Kernel::moments) against the scalar filter's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -72,6 +72,7 @@ void for_each_kernel(F&& f) {
       ASSERT_NE(kern.profile, nullptr);
       ASSERT_NE(kern.pow, nullptr);
       ASSERT_NE(kern.moments, nullptr);
+      ASSERT_NE(kern.turbulence, nullptr);
       f(level, B, kern);
       if (::testing::Test::HasFatalFailure()) return;
     }
@@ -304,6 +305,90 @@ TEST(LockstepKernel, MomentsEqualTheScalarSeriesLaneByLane) {
       }
     }
   });
+}
+
+// The Dryden filter at the kernel's width against the scalar loop's turbulence::scales, step and
+// inertial, lane by lane and bit for bit: lanes of different configurations (wind direction,
+// Dryden parameters, airspeed floor), random attitudes, velocities, winds, altitudes (below the
+// floor to above the cap) and states, airspeeds under the floor, and steps from 1e-4 s to 1 s,
+// so dt / tau_w reaches the closed forms as well as the series.
+TEST(LockstepKernel, TurbulenceEqualsTheScalarFilterLaneByLane) {
+  namespace tb = model::turbulence;
+  std::mt19937_64 g(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<FlightConfig> cfgs(3);
+  for (std::size_t i = 0; i < cfgs.size(); ++i) {
+    Turbulence& p = cfgs[i].wind.turbulence;
+    p.enabled = true;
+    p.w20 = 5.0 + 5.0 * static_cast<double>(i);
+    p.min_airspeed = 0.5 + static_cast<double>(i);
+    cfgs[i].wind.direction = 1.1 * static_cast<double>(i) - 0.4;
+  }
+  std::vector<model::Plant> plants;
+  for (const auto& cfg : cfgs) plants.emplace_back(cfg);
+  Consts k{};
+  for (int l = 0; l < kMaxLanes; ++l)
+    set_lane(k, l, cfgs[static_cast<std::size_t>(l) % 3], plants[static_cast<std::size_t>(l) % 3]);
+  int closed_forms = 0;
+  for_each_kernel([&](Simd level, int B, const Kernel& kern) {
+    for (int round = 0; round < 300; ++round) {
+      const double dt = std::pow(10.0, -4.0 + 4.0 * (u(g) + 1.0) / 2.0);
+      const double t = 5.0 * (u(g) + 1.0);
+      alignas(64) double x[idx::size * 8] = {}, rot[9 * 8], gust[8], prof[8], alt[4 * 8],
+                                       normals[4 * 8], state[4 * 8], turb[3 * 8];
+      tb::State want_state[8];
+      Eigen::Vector3d want_turb[8];
+      for (int l = 0; l < B; ++l) {
+        const std::size_t c = static_cast<std::size_t>(l) % 3;
+        const model::Plant& plant = plants[c];
+        model::StateVector xs = model::initial_state();
+        for (int i = 0; i < 4; ++i) xs[idx::attitude + i] = u(g);
+        const double scale = round % 4 == 0 ? 0.01 : 15.0;  // under the airspeed floor, or not
+        for (int i = 0; i < 3; ++i) xs[idx::velocity + i] = scale * u(g);
+        xs[idx::position + 1] = 60.0 * (u(g) + 1.0) + (round % 5 == 0 ? 300.0 : -5.0);
+        const Eigen::Matrix3d R = model::rotation_of(xs);
+        for (int i = 0; i < idx::size; ++i) x[i * B + l] = xs[i];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) rot[(3 * i + j) * B + l] = R(i, j);
+        const double y = xs[idx::position + 1];
+        gust[l] = plant.wind.gust_speed(t);
+        prof[l] = plant.wind.profile_factor(y);
+        const tb::AltitudeScales a = tb::altitude_scales(cfgs[c].wind.turbulence, y);
+        const double av[4] = {a.Lw, a.Luv, a.sigma_w, a.sigma_uv};
+        tb::State s{0.7 * normal(g), 0.7 * normal(g), 0.5 * normal(g), 0.7 * normal(g)};
+        const double sv[4] = {s.u, s.v, s.w1, s.w2};
+        double nl[tb::kNormalsPerStep];
+        for (int i = 0; i < 4; ++i) {
+          nl[i] = normal(g);
+          alt[i * B + l] = av[i];
+          normals[i * B + l] = nl[i];
+          state[i * B + l] = sv[i];
+        }
+        // As the scalar loop (flight.cpp) does it.
+        const Eigen::Vector3d v_rel = R * model::velocity_body(xs) - plant.wind.at(t, y);
+        const tb::Scales sc = tb::scales(a, cfgs[c].wind.turbulence, v_rel.norm());
+        closed_forms += dt / sc.tau_w >= tb::kSeriesBelow ? 1 : 0;
+        want_state[l] = tb::step(s, sc, dt, nl);
+        want_turb[l] = tb::inertial(want_state[l], sc, plant.wind.direction());
+      }
+      kern.turbulence(k, {x, rot, gust, prof, alt, normals, state, turb, dt});
+      for (int l = 0; l < B; ++l) {
+        const std::string where = std::string(simd_name(level)) + " x" + std::to_string(B) +
+                                  ", round " + std::to_string(round) + ", lane " +
+                                  std::to_string(l) + ", dt " + std::to_string(dt);
+        const tb::State& w = want_state[l];
+        const double sv[4] = {w.u, w.v, w.w1, w.w2};
+        for (int i = 0; i < 4; ++i)
+          ASSERT_TRUE(same(state[i * B + l], sv[i]))
+              << where << ", state " << i << ": " << state[i * B + l] << " vs " << sv[i];
+        for (int i = 0; i < 3; ++i)
+          ASSERT_TRUE(same(turb[i * B + l], want_turb[l][i]))
+              << where << ", wind " << i << ": " << turb[i * B + l] << " vs " << want_turb[l][i];
+      }
+    }
+  });
+  EXPECT_GT(closed_forms, 0);
 }
 
 }  // namespace
