@@ -224,6 +224,47 @@ TEST(Lockstep, LanesFailingAtDifferentTimesFlyAsAlone) {
   EXPECT_GE(std::unique(steps.begin(), steps.end()) - steps.begin(), 3);
 }
 
+// A group's batches share its turbulence draws (the first batch draws, the later ones read):
+// here every lane of the first batch fails at take-off, so the next batch draws the rest of the
+// flight from the group's stream, and each run still draws what it draws flown alone.
+TEST(Lockstep, LaterBatchesOfAGroupDrawOnWhereTheFirstStopped) {
+  const FlightConfig cfg = short_turbulent(2.0);
+  const random::Stream stream(21, 3, random::Purpose::turbulence);
+  for (const Simd level : levels()) {
+    for (const int lanes : {2, 4}) {
+      const std::size_t n = 2 * static_cast<std::size_t>(lanes) + 1;
+      std::vector<RunSpec> specs(n);
+      for (std::size_t i = 0; i < n; ++i) specs[i].factors = all_factor_sets()[(5 * i) % 32];
+      for (int i = 0; i < lanes; ++i) specs[i].limits.max_speed = 0.05;  // the first batch
+      std::vector<Throwing> scalar_rec, rec;
+      scalar_rec.reserve(n);
+      rec.reserve(n);
+      std::vector<Outcome> scalar_out(n);
+      std::vector<Observer*> obs(n);
+      std::vector<LockstepRun> runs(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        scalar_rec.emplace_back(true, -1);
+        random::Stream rng = stream;
+        Observer* o[] = {&scalar_rec[i]};
+        scalar_out[i] = fly(cfg, specs[i].factors, &rng, o, specs[i].limits);
+        rec.emplace_back(true, -1);
+        obs[i] = &rec[i];
+        runs[i] = {specs[i].factors, std::span<Observer* const>(&obs[i], 1), specs[i].limits};
+      }
+      const std::vector<Outcome> out = fly_lockstep(cfg, runs, &stream, level, lanes);
+      ASSERT_EQ(out.size(), n);
+      for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_EQ(scalar_out[i].status,
+                  i < static_cast<std::size_t>(lanes) ? Status::diverged : Status::ok);
+        expect_same_run(scalar_rec[i], scalar_out[i], rec[i], out[i],
+                        std::string(simd_name(level)) + " x" + std::to_string(lanes) + ", run " +
+                            std::to_string(i));
+        if (::testing::Test::HasFatalFailure()) return;
+      }
+    }
+  }
+}
+
 TEST(Lockstep, GroundedIdealMotorsAndCalmAirToo) {
   std::vector<RunSpec> specs;
   for (const Factors& f : all_factor_sets()) specs.push_back({f, {}, -1, true});

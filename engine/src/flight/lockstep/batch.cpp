@@ -36,12 +36,23 @@ std::string error_message(const char* what, double t) {
   return std::string(what) + " (at t = " + std::to_string(t) + " s)";
 }
 
-// A group as one batch sees it: its own copy of the turbulence stream and what its lanes share
-// at the current step.
+// Step n's turbulence draws of plan p's group: the ones an earlier batch drew, else the group's
+// stream drawn on up to step n. The stream gives step k's normals as its k-th draws, so every
+// batch gets what one run flown alone draws.
+void draw(GroupPlan& p, long n, double* normals) {
+  constexpr int k = model::turbulence::kNormalsPerStep;
+  const std::size_t at = static_cast<std::size_t>(n) * k;
+  while (p.normals.size() <= at) {
+    double fresh[k];
+    model::turbulence::draw_normals(p.rng, fresh);
+    p.normals.insert(p.normals.end(), fresh, fresh + k);
+  }
+  for (int i = 0; i < k; ++i) normals[i] = p.normals[at + static_cast<std::size_t>(i)];
+}
+
+// A group as one batch sees it: what its lanes share at the current step.
 struct Member {
-  const GroupPlan* plan = nullptr;
-  random::Stream rng{0, 0, random::Purpose::turbulence};
-  model::turbulence::State ts0;
+  GroupPlan* plan = nullptr;
   double normals[model::turbulence::kNormalsPerStep] = {};
   double gust[3] = {};  // MeanWind::gust_speed at t, t + h/2, t + h
   control::Reference ref;
@@ -59,7 +70,6 @@ class Batch {
       while (m < members_ && member_[m].plan != s.plan) ++m;
       if (m == members_) {
         member_[members_].plan = s.plan;
-        if (s.plan->group->turbulence) member_[members_].rng = *s.plan->group->turbulence;
         ++members_;
       }
       mem_[l] = m;
@@ -194,8 +204,6 @@ void Batch::fly() {
   const bool turbulent = shape.turbulent, ideal = shape.ideal;
   double t = 0.0;
 
-  for (int m = 0; m < members_; ++m)
-    if (turbulent) member_[m].ts0 = model::turbulence::stationary_start(member_[m].rng);
   for (int e = 0; e < 2; ++e)
     for (int l = 0; l < B_; ++l) power_exponent_[e][l] = model::turbulence::kAltitudeExponents[e];
   for (int l = 0; l < B_; ++l) {
@@ -205,7 +213,7 @@ void Batch::fly() {
     R_[l] = model::rotation_of(xs_[l]);
     set_rotation(l);
     ground_[l].rest_pose = xs_[l];
-    const model::turbulence::State& ts0 = mem(l).ts0;
+    const model::turbulence::State& ts0 = plan(l).ts0;
     const double s0[4] = {ts0.u, ts0.v, ts0.w1, ts0.w2};
     for (int i = 0; i < 4; ++i) tstate_[i * B_ + l] = s0[i];
     // Finite scales for a lane that never flies (the kernel works out every lane).
@@ -268,7 +276,7 @@ void Batch::fly() {
       mb.gust[0] = wind.gust_speed(t);
       mb.gust[1] = wind.gust_speed(t + 0.5 * dt);
       mb.gust[2] = wind.gust_speed(t + dt);
-      if (turbulent) model::turbulence::draw_normals(mb.rng, mb.normals);
+      if (turbulent) draw(*mb.plan, n, mb.normals);
     }
     // The wind profile at the step's start, for the turbulence and the kernel's first stage,
     // worked out by the kernel's instruction set (MeanWind::profile_factor's operations).
@@ -364,6 +372,11 @@ void plan_group(GroupPlan& p) {
     p.turbulent = cfg.wind.turbulence.enabled;
     if (p.turbulent && !p.group->turbulence)
       throw std::invalid_argument("wind.turbulence.enabled but no turbulence stream was given");
+    if (p.turbulent) {  // as flight::fly draws them: the stationary start, then step by step
+      p.rng = *p.group->turbulence;
+      p.ts0 = model::turbulence::stationary_start(p.rng);
+      p.normals.reserve(static_cast<std::size_t>(p.n_steps) * model::turbulence::kNormalsPerStep);
+    }
   } catch (const std::exception& e) {
     p.error = error_message(e.what(), 0.0);
   }

@@ -6,11 +6,14 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "kernel.hpp"
 #include "quadmc/control/gains.hpp"
 #include "quadmc/flight/lockstep.hpp"
 #include "quadmc/model/plant.hpp"
+#include "quadmc/model/turbulence.hpp"
+#include "quadmc/random/stream.hpp"
 
 namespace quadmc::flight::lockstep {
 
@@ -24,6 +27,12 @@ struct GroupPlan {
   long ratio = 1, n_steps = 0;
   bool ideal = false, feedforward = false, turbulent = false;
   std::string error;  // not empty: the configuration cannot be flown (every run fails with it)
+  // The group's turbulence draws, shared by the batches its runs fly in (batches fly one after
+  // another, each from step 0): the stream after the stationary start, that start, and the
+  // normals of the steps drawn so far (turbulence::kNormalsPerStep a step, step by step).
+  random::Stream rng{0, 0, random::Purpose::turbulence};
+  model::turbulence::State ts0;
+  std::vector<double> normals;
 
   // Whether runs of `o` may share a batch with runs of this group: the same steps, the same
   // control instants, the same kernel branches and the same per-step work.
