@@ -12,6 +12,7 @@
 
 #include "quadmc/flight/flight.hpp"
 #include "quadmc/flight/lockstep.hpp"
+#include "quadmc/model/turbulence.hpp"
 #include "quadmc/runner/metrics.hpp"
 #include "quadmc/runner/sample_flight.hpp"
 
@@ -101,12 +102,15 @@ Estimate estimate_resources(const study::Study& s, unsigned threads) {
   const double kept = static_cast<double>(s.outputs.trajectory_samples.size());
   const double traj_per_sample =
       V * (steps / s.outputs.trajectory_decimation + 2) * kSignalsPerStep * sizeof(double);
-  // Per thread: the references' tracks of the samples it flies at once (samples_per_batch) and
-  // one sample's trajectories; plus the whole table.
+  // Per thread: the references' tracks of the samples it flies at once (samples_per_batch), with
+  // the turbulence draws their batches share (flight/lockstep), and one sample's trajectories;
+  // plus the whole table.
   const double group = static_cast<double>(runner::samples_per_batch(s, flight::simd_level()));
-  e.memory_bytes = e.threads * (group * steps * kReferenceStride * sizeof(double) +
-                                (kept > 0 ? traj_per_sample : 0.0)) +
-                   runs * columns * sizeof(double) + 64e6;  // + the program itself
+  const double per_step =
+      kReferenceStride + (cfg.wind.turbulence.enabled ? model::turbulence::kNormalsPerStep : 0);
+  e.memory_bytes =
+      e.threads * (group * steps * per_step * sizeof(double) + (kept > 0 ? traj_per_sample : 0.0)) +
+      runs * columns * sizeof(double) + 64e6;  // + the program itself
   e.trajectory_bytes = kept * traj_per_sample;
   e.disk_bytes = runs * columns * sizeof(double) + e.trajectory_bytes;
   e.memory_available = available_memory();
