@@ -4,21 +4,24 @@
 // Bit-identity with the scalar path (model::step, model::derivative, model::rotation_of) by
 // construction: every lane performs the scalar code's IEEE operations in the scalar code's
 // order, including the association Eigen 3.4 uses for its small products and reductions (checked
-// by tests/engine/flight/lockstep_kernel_test.cpp against the scalar functions):
+// by tests/engine/flight/lockstep/kernel_test.cpp against the scalar functions):
 //   3x3 R * v: rows 0 and 1 ((a0 + a1) + a2), row 2 (a0 + (a1 + a2)) (the packet and the scalar
 //   remainder); R^T * v, dot and norm of 3-vectors: (a0 + a1) + a2; the norm of the state's
 //   quaternion segment [w, x, y, z]: (w^2 + y^2) + (x^2 + z^2); Quaterniond::normalized() over the
 //   coefficients [x, y, z, w]: (x^2 + z^2) + (y^2 + w^2), then a division (not a reciprocal).
 // No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
-// correctly rounded on every width; the only transcendental function here, the wind profile's
-// pow, is model::pow (quadmc/model/pow.hpp), the scalar path's own function, whose lanes compute
-// the same operations at every width. Branches of the scalar code are bit-mask selects. Every
-// configuration value is a lane of its own (Consts), so lanes of different samples share a batch.
+// correctly rounded on every width. The wind profile's and the Dryden scales' pow is model::pow
+// (quadmc/model/pow.hpp), the scalar path's own function, whose lanes compute the same operations
+// at every width; the Dryden filter's exp and expm1 (and the closed forms of its noise series,
+// turbulence::moment_integrals) are the scalar path's glibc calls, made lane by lane. Branches
+// of the scalar code are bit-mask selects. Every configuration value is a lane of its own
+// (Consts), so lanes of different samples share a batch.
 //
 // No inline symbol shared with other translation units is instantiated here: one built with
 // AVX-512 could be picked by the linker for the baseline code. The lane type and every function
 // live in the instruction set's own namespace, model::pow has internal linkage; besides it only
-// the builtins sqrt and memcpy and GCC's vector extensions are used.
+// GCC's vector extensions, the builtins sqrt, exp, expm1 and memcpy, and the out-of-line
+// turbulence::moment_integrals are used.
 
 #include "kernel.hpp"
 #include "quadmc/model/dryden_series.hpp"
