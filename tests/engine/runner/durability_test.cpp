@@ -371,12 +371,15 @@ TEST(Durability, MergeRefusesAPartialInput) {
 
 TEST(Durability, AnEmptyOutputPathIsRefusedBeforeFlying) {
   const auto d = scratch_dir("emptyo");
-  const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(run({"run", (kData / "kill.json").string(), "-o", "", "--progress", "none"}, d / "log",
+  // With progress lines on, a run that flew before refusing would have printed its "done:" line
+  // (a wall-time bound could not tell: kill.json flies in about 0.1 s).
+  EXPECT_EQ(run({"run", (kData / "kill.json").string(), "-o", "", "--progress", "lines"}, d / "log",
                 {}, d),
             2);
-  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
-  EXPECT_TRUE(contains(slurp(d / "log"), "-o is empty")) << slurp(d / "log");
+  const std::string log = slurp(d / "log");
+  EXPECT_TRUE(contains(log, "-o is empty")) << log;
+  EXPECT_FALSE(contains(log, "done:")) << log;
+  EXPECT_FALSE(contains(log, "progress:")) << log;
   for (const auto& e : fs::directory_iterator(d))
     EXPECT_EQ(e.path().filename(), "log") << "left behind: " << e.path();
 }
