@@ -103,11 +103,11 @@ Estimate estimate_resources(const study::Study& s, unsigned threads) {
   const double traj_per_sample =
       V * (steps / s.outputs.trajectory_decimation + 2) * kSignalsPerStep * sizeof(double);
   // Per thread: the references' tracks of the samples it flies at once (samples_per_batch), with
-  // the turbulence draws their batches share (flight/lockstep), and one sample's trajectories;
-  // plus the whole table.
+  // the wind path and turbulence draws their batches share (flight/lockstep), and one sample's
+  // trajectories; plus the whole table.
   const double group = static_cast<double>(runner::samples_per_batch(s, flight::simd_level()));
-  const double per_step =
-      kReferenceStride + (cfg.wind.turbulence.enabled ? model::turbulence::kNormalsPerStep : 0);
+  const double per_step = kReferenceStride + flight::kSharedPathPerStep +
+                          (cfg.wind.turbulence.enabled ? model::turbulence::kNormalsPerStep : 0);
   e.memory_bytes =
       e.threads * (group * steps * per_step * sizeof(double) + (kept > 0 ? traj_per_sample : 0.0)) +
       runs * columns * sizeof(double) + 64e6;  // + the program itself

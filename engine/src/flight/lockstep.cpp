@@ -82,13 +82,21 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
     }
     for (std::size_t i = 0; i < runs.size(); ++i) slots.push_back({&p, i});
   }
-  // Batches in order: full, or ended early by a group that does not fit the batch's first.
-  std::size_t first = 0;
-  while (first < slots.size()) {
+  // Batches in order: full, or ended early by a group that does not fit the batch's first. A
+  // group whose runs land in two batches or more keeps its per-step values for the later ones.
+  std::vector<std::size_t> ends;
+  for (std::size_t first = 0; first < slots.size();) {
     std::size_t end = first + 1;
     while (end < slots.size() && end - first < static_cast<std::size_t>(B) &&
            slots[first].plan->fits(*slots[end].plan))
       ++end;
+    if (end < slots.size() && slots[end].plan == slots[end - 1].plan)
+      slots[end].plan->shared = true;
+    ends.push_back(end);
+    first = end;
+  }
+  std::size_t first = 0;
+  for (const std::size_t end : ends) {
     const std::span<const lockstep::Slot> batch(slots.data() + first, end - first);
     lockstep::fly_batch(batch, kernel, B);
     for (const auto& s : batch) finish(s.plan->group->runs[s.run], s.plan->out[s.run]);

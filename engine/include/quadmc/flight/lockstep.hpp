@@ -39,6 +39,11 @@ void set_simd_level(Simd s);
 // Lanes per batch of each level's kernel (2, 4, 8; scalar 1).
 int simd_lanes(Simd s);
 
+// Doubles a configuration whose runs fly in several batches keeps per integrator step for the
+// later batches: the gust speed at the kernel's three stage times and the desired velocity (its
+// turbulence draws, model::turbulence::kNormalsPerStep, come on top when turbulent).
+inline constexpr int kSharedPathPerStep = 6;
+
 // Runs per batch fly_lockstep uses for `cfg` at `simd` with lanes = 0 (1: one by one).
 int lockstep_lanes(const FlightConfig& cfg, Simd simd);
 

@@ -32,31 +32,11 @@ std::string failure_message(const Verdict& v, double t) {
          " s";
 }
 
-std::string error_message(const char* what, double t) {
-  return std::string(what) + " (at t = " + std::to_string(t) + " s)";
-}
-
-// Step n's turbulence draws of plan p's group: the ones an earlier batch drew, else the group's
-// stream drawn on up to step n. The stream gives step k's normals as its k-th draws, so every
-// batch gets what one run flown alone draws.
-void draw(GroupPlan& p, long n, double* normals) {
-  constexpr int k = model::turbulence::kNormalsPerStep;
-  const std::size_t at = static_cast<std::size_t>(n) * k;
-  while (p.normals.size() <= at) {
-    double fresh[k];
-    model::turbulence::draw_normals(p.rng, fresh);
-    p.normals.insert(p.normals.end(), fresh, fresh + k);
-  }
-  for (int i = 0; i < k; ++i) normals[i] = p.normals[at + static_cast<std::size_t>(i)];
-}
-
 // A group as one batch sees it: what its lanes share at the current step.
 struct Member {
   GroupPlan* plan = nullptr;
-  double normals[model::turbulence::kNormalsPerStep] = {};
-  double gust[3] = {};  // MeanWind::gust_speed at t, t + h/2, t + h
+  GroupStep step;  // the draws, the gust speeds and the desired velocity of the current step
   control::Reference ref;
-  Eigen::Vector3d desired = Eigen::Vector3d::Zero();
   int live = 0;  // lanes still flying
 };
 
@@ -190,7 +170,7 @@ void Batch::turbulence(double dt) {
       const double power[2] = {power_[0][l], power_[1][l]};
       set_altitude(l, tb::altitude_scales_of(cfg(l).wind.turbulence, h_ft_[l], power));
     }
-    for (int i = 0; i < tb::kNormalsPerStep; ++i) normals_[i * B_ + l] = mem(l).normals[i];
+    for (int i = 0; i < tb::kNormalsPerStep; ++i) normals_[i * B_ + l] = mem(l).step.normals[i];
   }
   kernel_.turbulence(k_, {x_, rot_, gust_, profile_, alt_, normals_, tstate_, turb_, dt});
   for (int l = 0; l < n_; ++l)
@@ -267,30 +247,21 @@ void Batch::fly() {
         });
       }
     }
-    // Each group's gust at the kernel's three stage times, and its turbulence draws (every lane
-    // of a group the same: common random numbers). A group with no lane left is skipped.
-    for (int m = 0; m < members_; ++m) {
-      Member& mb = member_[m];
-      if (!mb.live) continue;
-      const model::MeanWind& wind = mb.plan->plant->wind;
-      mb.gust[0] = wind.gust_speed(t);
-      mb.gust[1] = wind.gust_speed(t + 0.5 * dt);
-      mb.gust[2] = wind.gust_speed(t + dt);
-      if (turbulent) draw(*mb.plan, n, mb.normals);
-    }
+    // Each group's gust at the kernel's three stage times, its turbulence draws (every lane of
+    // a group the same: common random numbers) and the desired velocity at the step's end. A
+    // group with no lane left is skipped.
+    for (int m = 0; m < members_; ++m)
+      if (member_[m].live) group_step(*member_[m].plan, n, member_[m].step);
     // The wind profile at the step's start, for the turbulence and the kernel's first stage,
     // worked out by the kernel's instruction set (MeanWind::profile_factor's operations).
     kernel_.profile(k_, x_ + (idx::position + 1) * B_, profile_);
     for (int l = 0; l < B_; ++l)
-      for (int i = 0; i < 3; ++i) gust_[i * B_ + l] = mem(l).gust[i];
+      for (int i = 0; i < 3; ++i) gust_[i * B_ + l] = mem(l).step.gust[i];
     if (turbulent) turbulence(dt);
 
     io.t = t;
     kernel_.step(k_, io);
     t = static_cast<double>(n + 1) * dt;
-    for (int m = 0; m < members_; ++m)
-      if (member_[m].live)
-        member_[m].desired = desired_velocity(member_[m].plan->group->cfg->scenario, t);
 
     for (int l = 0; l < n_; ++l) {
       if (!alive_[l]) continue;
@@ -324,7 +295,7 @@ void Batch::fly() {
             motors.motor_current[r] = motor_[(4 + r) * B_ + l];
           }
           detail::fill_sample(sample_[l], *plan(l).plant, with_wind_[l], t, x, R_[l], u_[l],
-                              mem(l).desired, motors);
+                              mem(l).step.desired, motors);
           for (Observer* o : run.observers) o->on_step(sample_[l]);
         });
         if (!alive_[l]) continue;
@@ -358,29 +329,6 @@ void Batch::fly() {
 }
 
 }  // namespace
-
-void plan_group(GroupPlan& p) {
-  const FlightConfig& cfg = *p.group->cfg;
-  try {
-    p.plant = std::make_unique<model::Plant>(cfg);
-    p.gains = control::resolve_gains(cfg.controller, cfg.vehicle);
-    p.ratio = control_ratio(cfg);
-    p.n_steps = scenario_steps(cfg);
-    p.dt = cfg.integrator.dt;
-    p.ideal = cfg.motor.model == MotorModel::ideal;
-    p.feedforward = cfg.motor.speed_feedforward;
-    p.turbulent = cfg.wind.turbulence.enabled;
-    if (p.turbulent && !p.group->turbulence)
-      throw std::invalid_argument("wind.turbulence.enabled but no turbulence stream was given");
-    if (p.turbulent) {  // as flight::fly draws them: the stationary start, then step by step
-      p.rng = *p.group->turbulence;
-      p.ts0 = model::turbulence::stationary_start(p.rng);
-      p.normals.reserve(static_cast<std::size_t>(p.n_steps) * model::turbulence::kNormalsPerStep);
-    }
-  } catch (const std::exception& e) {
-    p.error = error_message(e.what(), 0.0);
-  }
-}
 
 void fly_batch(std::span<const Slot> slots, const Kernel& kernel, int B) {
   try {
