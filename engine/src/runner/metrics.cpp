@@ -160,27 +160,25 @@ MetricsAccumulator::MetricsAccumulator(const FlightConfig& cfg, const ReferenceT
     : cfg_(cfg), ref_(reference) {}
 
 void MetricsAccumulator::integrands(const flight::StepSample& s, Row& f) const {
-  f.fill(0.0);
-  if (ref_) {
-    if (index_ < ref_->size() && ref_->row(index_)[0] == s.t) {
-      const double* r = ref_->row(index_);
-      for (int k = 0; k < 4; ++k) {
-        const double d = r[1 + k] - s.rotor_speed[k];
-        f[s_rotor1 + k] = d * d;
-      }
-      const Eigen::Vector3d dp(s.position.x() - r[5], s.position.y() - r[6], s.position.z() - r[7]);
-      const Eigen::Vector3d dv(s.velocity_inertial.x() - r[8], s.velocity_inertial.y() - r[9],
-                               s.velocity_inertial.z() - r[10]);
-      f[s_position_dev] = dp.squaredNorm();
-      f[s_velocity_dev] = dv.squaredNorm();
-      const double dr = s.euler.x() - r[11], dq = s.euler.y() - r[12];
-      const double dy = wrap_angle(s.euler.z() - r[13]);
-      f[s_roll_dev] = dr * dr;
-      f[s_pitch_dev] = dq * dq;
-      f[s_yaw_dev] = dy * dy;
-    } else {
-      for (std::size_t j = s_rotor1; j <= s_yaw_dev; ++j) f[j] = kNaN;
+  // Every slot is written (no fill first: its rep stos was a fifth of this function's time).
+  if (ref_ && index_ < ref_->size() && ref_->row(index_)[0] == s.t) {
+    const double* r = ref_->row(index_);
+    for (int k = 0; k < 4; ++k) {
+      const double d = r[1 + k] - s.rotor_speed[k];
+      f[s_rotor1 + k] = d * d;
     }
+    const Eigen::Vector3d dp(s.position.x() - r[5], s.position.y() - r[6], s.position.z() - r[7]);
+    const Eigen::Vector3d dv(s.velocity_inertial.x() - r[8], s.velocity_inertial.y() - r[9],
+                             s.velocity_inertial.z() - r[10]);
+    f[s_position_dev] = dp.squaredNorm();
+    f[s_velocity_dev] = dv.squaredNorm();
+    const double dr = s.euler.x() - r[11], dq = s.euler.y() - r[12];
+    const double dy = wrap_angle(s.euler.z() - r[13]);
+    f[s_roll_dev] = dr * dr;
+    f[s_pitch_dev] = dq * dq;
+    f[s_yaw_dev] = dy * dy;
+  } else {  // no reference: 0; a reference without this step's row: NaN
+    for (std::size_t j = s_rotor1; j <= s_yaw_dev; ++j) f[j] = ref_ ? kNaN : 0.0;
   }
   f[s_velocity_error] = (s.desired_velocity - s.velocity_inertial).squaredNorm();
   const double dy = s.position.y() - cfg_.scenario.hover_altitude;
