@@ -208,6 +208,7 @@ void MetricsAccumulator::on_start(const flight::StepSample& s) {
   min_cos_tilt_ = s.t >= cfg_.metrics.window_start - kWindowSlack ? cos_tilt(s) : kNoTilt;
   // The flight checked the ratio before starting; a config it rejects never gets here.
   ratio_ = flight::control_ratio(cfg_);
+  phase_ = 0;
   updates_ = saturated_updates_ = 0;
   period_saturated_ = false;
   command_jump_sq_ = 0.0;
@@ -215,6 +216,8 @@ void MetricsAccumulator::on_start(const flight::StepSample& s) {
 
 void MetricsAccumulator::on_step(const flight::StepSample& s) {
   ++index_;
+  const bool period_start = phase_ == 0;  // (index_ - 1) % ratio_ == 0, counted, not divided
+  if (++phase_ == ratio_) phase_ = 0;
   Row f;
   integrands(s, f);
   const double h = s.t - t_prev_;
@@ -249,7 +252,7 @@ void MetricsAccumulator::on_step(const flight::StepSample& s) {
   // n - n % ratio, made at the interval's left end; a new period begins when n % ratio == 0.
   // Only the updates (and periods) in the window count.
   if (!in_window) return;
-  if ((index_ - 1) % static_cast<std::size_t>(ratio_) == 0) {
+  if (period_start) {
     if (updates_ > 0) {
       saturated_updates_ += period_saturated_ ? 1 : 0;
       for (int k = 0; k < kRotors; ++k) {

@@ -116,6 +116,7 @@ class MetricsAccumulator final : public flight::Observer {
   double min_cos_tilt_ = 1.0;  // cos of the largest tilt so far (in the window)
   // Per control update (every `ratio_` integrator steps, from the flight's own rule).
   long ratio_ = 1;
+  long phase_ = 0;                 // (index_ - 1) % ratio_ of the next sample
   long updates_ = 0;               // control periods begun so far
   long saturated_updates_ = 0;     // of which with a motor at a voltage limit
   bool period_saturated_ = false;  // the current period has had one

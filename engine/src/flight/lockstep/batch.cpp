@@ -145,6 +145,7 @@ class Batch {
   StepSample sample_[kMaxLanes];
   bool with_wind_[kMaxLanes] = {};
   bool alive_[kMaxLanes] = {};
+  long next_check_[kMaxLanes] = {};  // the next step count at which a lane checks its limit
 };
 
 // Every lane's turbulence for the step of length dt: the Dryden scales of every flying lane
@@ -187,6 +188,7 @@ void Batch::fly() {
   for (int e = 0; e < 2; ++e)
     for (int l = 0; l < B_; ++l) power_exponent_[e][l] = model::turbulence::kAltitudeExponents[e];
   for (int l = 0; l < B_; ++l) {
+    if (l < n_) next_check_[l] = run_[l]->limits.check_every;
     set_lane(k_, l, cfg(l), *plan(l).plant);
     xs_[l] = model::initial_state();
     scatter(l);
@@ -306,12 +308,15 @@ void Batch::fly() {
         stop(l);
         continue;
       }
+      // The caller's limit at steps check_every, 2 check_every, ... (a count, not a modulo).
       const Limits& lim = run.limits;
-      if (lim.should_stop && lim.check_every > 0 && (n + 1) % lim.check_every == 0 &&
-          lim.should_stop(lim.stop_ctx)) {
-        out.status = Status::timeout;
-        out.message = "stopped by the caller's limit at t = " + std::to_string(t) + " s";
-        stop(l);
+      if (lim.should_stop && lim.check_every > 0 && n + 1 == next_check_[l]) {
+        next_check_[l] += lim.check_every;
+        if (lim.should_stop(lim.stop_ctx)) {
+          out.status = Status::timeout;
+          out.message = "stopped by the caller's limit at t = " + std::to_string(t) + " s";
+          stop(l);
+        }
       }
     }
   }
