@@ -62,18 +62,18 @@ void group_step(GroupPlan& p, long n, GroupStep& s) {
   constexpr int k = model::turbulence::kNormalsPerStep;
   const std::size_t at = static_cast<std::size_t>(n);
   if (p.path.empty()) {
-    p.path.reserve(static_cast<std::size_t>(p.n_steps) * kPathPerStep);
+    p.path.reserve(static_cast<std::size_t>(p.n_steps) * kSharedPathPerStep);
     if (p.turbulent) p.normals.reserve(static_cast<std::size_t>(p.n_steps) * k);
   }
   // An earlier batch stopped before step n (all its lanes failed): draw on from there.
-  while (p.path.size() <= at * kPathPerStep) {
-    const long m = static_cast<long>(p.path.size() / kPathPerStep);
+  while (p.path.size() <= at * kSharedPathPerStep) {
+    const long m = static_cast<long>(p.path.size() / kSharedPathPerStep);
     work_out(p, m, s);
     p.path.insert(p.path.end(), s.gust, s.gust + 3);
     p.path.insert(p.path.end(), s.desired.data(), s.desired.data() + 3);
     if (p.turbulent) p.normals.insert(p.normals.end(), s.normals, s.normals + k);
   }
-  const double* w = p.path.data() + at * kPathPerStep;
+  const double* w = p.path.data() + at * kSharedPathPerStep;
   for (int i = 0; i < 3; ++i) s.gust[i] = w[i];
   s.desired = Eigen::Vector3d(w[3], w[4], w[5]);
   if (p.turbulent)

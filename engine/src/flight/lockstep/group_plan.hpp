@@ -31,8 +31,8 @@ struct GroupPlan {
   // Whether the group's runs fly in more than one batch (batches fly one after another, each
   // from step 0). Then the first batch to reach a step keeps what every lane of the group shares
   // there, and later batches read it: the normals (turbulence::kNormalsPerStep a step) and the
-  // wind path (kPathPerStep a step: the gust speed at the kernel's three stage times, then the
-  // desired velocity at the step's end).
+  // wind path (kSharedPathPerStep a step: the gust speed at the kernel's three stage times, then
+  // the desired velocity at the step's end).
   bool shared = false;
   std::vector<double> normals, path;
 
@@ -56,7 +56,6 @@ struct GroupStep {
   double gust[3] = {};                                // MeanWind::gust_speed at t, t + dt/2, t + dt
   Eigen::Vector3d desired = Eigen::Vector3d::Zero();  // desired_velocity at (n + 1) dt
 };
-inline constexpr int kPathPerStep = kSharedPathPerStep;  // gust[3], desired
 
 // Step n's GroupStep of plan p's group, worked out as one run flown alone works it out, or read
 // from p when an earlier batch of a shared group did. Steps come in order, from 0, per batch.
