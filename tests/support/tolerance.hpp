@@ -176,6 +176,17 @@ inline constexpr double kLinearResponse = 0.1;
 // over the test's own 400000). A wrong table entry, a lost low part or a truncated polynomial
 // gives 2 to 1e13 ulp.
 inline constexpr double kPowUlps = 1.1;
+// model::atan2 (quadmc/model/atan2.hpp) against long double atan2l: correctly rounded table
+// entries as head + tail, the quotient and the reduced argument as double-doubles, the quadrant
+// steps in double-double, so what is left is the last rounding's half ulp and a little: measured
+// 0.526 ulp over the test's 400000 pairs, 0.548 over 3e6 in a one-off probe. A wrong table
+// entry, a lost tail or a dropped series term gives 1 ulp or more.
+inline constexpr double kAtan2Ulps = 0.6;
+// The Euler pitch, asin v = atan2(v, sqrt(1 - v^2)): the rounding of 1 - v^2 and of its sqrt
+// (a double near 1) moves the angle by up to about v sqrt(1 - v^2) / asin(v) ulp on top of
+// atan2's own error: measured 1.225 ulp over the test's 400000 v (near 0, near +-1, uniform),
+// 1.290 over 3e6 in a one-off probe (glibc's asin: 0.5).
+inline constexpr double kAsinUlps = 1.35;
 
 // --- study (engine/src/study) ---------------------------------------------------------------
 // Normal quantile (AS 241, ~1e-16 relative) against scipy's ndtri (Cephes, also ~1e-16): both
