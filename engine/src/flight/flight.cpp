@@ -47,10 +47,15 @@ std::string failure_message(const Verdict& v, double t) {
 namespace detail {
 
 control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R) {
+  return measure(x, R, model::euler_from_rotation(R));
+}
+
+control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R,
+                             const Eigen::Vector3d& euler) {
   control::Measurement m;
   m.position = model::position(x);
   m.velocity_inertial = R * model::velocity_body(x);
-  m.euler = model::euler_from_rotation(R);
+  m.euler = euler;
   return m;
 }
 
@@ -59,19 +64,20 @@ void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, doubl
                  const Eigen::Vector3d& desired) {
   model::Outputs out;
   model::motor_outputs(plant.cfg, x, u, out);
-  fill_sample(s, plant, with_wind, t, x, R, u, desired, out);
+  fill_sample(s, plant, with_wind, t, x, R, u, desired, out, model::euler_from_rotation(R));
 }
 
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
-                 const Eigen::Vector3d& desired, const model::Outputs& out) {
+                 const Eigen::Vector3d& desired, const model::Outputs& out,
+                 const Eigen::Vector3d& euler) {
   const FlightConfig& cfg = plant.cfg;
   s.t = t;
   s.state = &x;
   s.position = model::position(x);
   s.velocity_body = model::velocity_body(x);
   s.velocity_inertial = R * s.velocity_body;
-  s.euler = model::euler_from_rotation(R);
+  s.euler = euler;
   s.omega_body = model::omega_body(x);
   s.rotor_speed = model::rotor_speeds(x);
   s.rotor_speed_cmd = u.rotor_speed_cmd;

@@ -14,6 +14,9 @@ namespace quadmc::flight::detail {
 
 // Ideal sensors at state x of rotation R.
 control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R);
+// The same with euler = model::euler_from_rotation(R) already worked out (the lockstep kernel's).
+control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d& R,
+                             const Eigen::Vector3d& euler);
 
 // Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
 // R is the rotation of x; s.state points to x; `desired` is desired_velocity(scenario, t) (the
@@ -21,10 +24,12 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
                  const Eigen::Vector3d& desired);
-// The same with the motors' voltages and currents already worked out: `motors` holds
-// model::motor_outputs(plant.cfg, x, u) (the lockstep kernel's, at its width).
+// The same with the motors' voltages and currents and the Euler angles already worked out:
+// `motors` holds model::motor_outputs(plant.cfg, x, u), `euler` model::euler_from_rotation(R)
+// (the lockstep kernel's, at its width).
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
-                 const Eigen::Vector3d& desired, const model::Outputs& motors);
+                 const Eigen::Vector3d& desired, const model::Outputs& motors,
+                 const Eigen::Vector3d& euler);
 
 }  // namespace quadmc::flight::detail

@@ -41,7 +41,7 @@ StateVector derivative(const FlightConfig& cfg, const Factors& f, double t, cons
   const double Rr = f.rotor_inertia ? 1.0 : 0.0;
 
   const Eigen::Quaterniond q = attitude(x);
-  const Eigen::Matrix3d R = q.normalized().toRotationMatrix();  // R_t, body -> inertial
+  const Eigen::Matrix3d R = rotation_of(q);  // R_t, body -> inertial
   const Eigen::Vector3d V = velocity_body(x);
   const Eigen::Vector3d Om = omega_body(x);
   const RotorArray w = rotor_speeds(x);
@@ -79,10 +79,12 @@ StateVector derivative(const FlightConfig& cfg, const Factors& f, double t, cons
 
   StateVector dx;
   dx.segment<3>(idx::position) = R * V;
-  dx.segment<3>(idx::velocity) = (F + C * (-Om.cross(m * V))) / m;
+  // Divisions by constants as products with their reciprocals (numerics 5, as the kernel).
+  dx.segment<3>(idx::velocity) = (F + C * (-Om.cross(m * V))) * (1.0 / m);
   dx.segment<4>(idx::attitude) = quaternion_derivative(q, Om);
   const Eigen::Vector3d IOm = I.cwiseProduct(Om);
-  dx.segment<3>(idx::omega) = (M + C * (-Om.cross(IOm))).cwiseQuotient(I);
+  const Eigen::Vector3d inv_I(1.0 / I[0], 1.0 / I[1], 1.0 / I[2]);
+  dx.segment<3>(idx::omega) = (M + C * (-Om.cross(IOm))).cwiseProduct(inv_I);
   for (int k = 0; k < kRotors; ++k) dx[idx::rotor_speed + k] = w_dot[k];
 
   if (out) {

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+// A division by a configuration constant is a product with its reciprocal (numerics 5): the
+// lockstep kernel works the reciprocals out once per flight and gets the same bits.
+
 namespace quadmc::model {
 
 double steady_state_voltage(const Motor& m, const Vehicle& v, double w) {
-  return m.back_emf * w + m.resistance * v.drag_torque_coeff * w * w / m.torque_constant;
+  return m.back_emf * w + m.resistance * v.drag_torque_coeff * w * w * (1.0 / m.torque_constant);
 }
 
 double steady_state_speed(const Motor& m, const Vehicle& v, double U) {
@@ -29,10 +32,10 @@ MotorPoint motor_at_voltage(const Motor& m, const Vehicle& v, double w, double U
   MotorPoint p;
   p.voltage = std::clamp(U, 0.0, m.voltage_max);
   p.saturated = p.voltage != U;
-  p.current = (p.voltage - m.back_emf * w) / m.resistance;
+  p.current = (p.voltage - m.back_emf * w) * (1.0 / m.resistance);
   // Drag torque opposes the spin; w|w| keeps the sign right for an RK stage slightly below 0.
-  p.accel =
-      (m.torque_constant * p.current - v.drag_torque_coeff * w * std::abs(w)) / v.rotor_inertia;
+  p.accel = (m.torque_constant * p.current - v.drag_torque_coeff * w * std::abs(w)) *
+            (1.0 / v.rotor_inertia);
   return p;
 }
 
@@ -43,17 +46,18 @@ MotorPoint bldc(const Motor& m, const Vehicle& v, double w, double w_cmd) {
   // Unsaturated: U = u0 - kd w_dot and J_r w_dot = kr (U - k_e w) - d w|w|, solved for w_dot
   // (the D term acts as extra inertia kr kd).
   const double drag = v.drag_torque_coeff * w * std::abs(w);
-  const double w_dot = (kr * (u0 - m.back_emf * w) - drag) / (v.rotor_inertia + kr * m.speed_kd);
+  const double w_dot =
+      (kr * (u0 - m.back_emf * w) - drag) * (1.0 / (v.rotor_inertia + kr * m.speed_kd));
   const double U = u0 - m.speed_kd * w_dot;
   if (U >= 0.0 && U <= m.voltage_max) {
-    return MotorPoint{U, (U - m.back_emf * w) / m.resistance, w_dot, false};
+    return MotorPoint{U, (U - m.back_emf * w) * (1.0 / m.resistance), w_dot, false};
   }
   return motor_at_voltage(m, v, w, U);
 }
 
 MotorPoint ideal(const Motor& m, const Vehicle& v, double w) {
-  return MotorPoint{steady_state_voltage(m, v, w), v.drag_torque_coeff * w * w / m.torque_constant,
-                    0.0, false};
+  return MotorPoint{steady_state_voltage(m, v, w),
+                    v.drag_torque_coeff * w * w * (1.0 / m.torque_constant), 0.0, false};
 }
 
 void follow_command(const Motor& m, const RotorArray& cmd, StateVector& x) {

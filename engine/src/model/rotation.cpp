@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadmc/model/atan2.hpp"
+
 namespace quadmc::model {
 
 Eigen::Matrix3d rot_x(double a) {
@@ -40,18 +42,46 @@ Eigen::Quaterniond quaternion_from_euler(const Eigen::Vector3d& e) {
 Eigen::Vector3d euler_from_rotation(const Eigen::Matrix3d& R) {
   // R(1,0) = sin(theta), R(1,1) = cos(theta) cos(gamma), R(1,2) = -cos(theta) sin(gamma),
   // R(0,0) = cos(psi) cos(theta), R(2,0) = -sin(psi) cos(theta).
-  const double theta = std::asin(std::clamp(R(1, 0), -1.0, 1.0));
-  const double gamma = std::atan2(-R(1, 2), R(1, 1));
-  const double psi = std::atan2(-R(2, 0), R(0, 0));
+  // model::atan2 (atan2.hpp): the lockstep kernel computes the same bits at its width.
+  const double r10 = R(1, 0), r12 = R(1, 2), r11 = R(1, 1), r20 = R(2, 0), r00 = R(0, 0);
+  double gamma, theta, psi;
+  euler_lanes<1>(&r10, &r12, &r11, &r20, &r00, &gamma, &theta, &psi);
   return {gamma, theta, psi};
 }
 
 Eigen::Vector3d euler_from_quaternion(const Eigen::Quaterniond& q) {
-  return euler_from_rotation(q.normalized().toRotationMatrix());
+  return euler_from_rotation(rotation_of(q));
 }
 
 Eigen::Matrix3d rotation_of(const StateVector& x) {
-  return attitude(x).normalized().toRotationMatrix();
+  return rotation_of(attitude(x));
+}
+
+Eigen::Matrix3d rotation_of(const Eigen::Quaterniond& q) {
+  // Eigen's q.normalized().toRotationMatrix() operation by operation, on scalars: |q|^2 in
+  // Eigen's order over the coefficients [x, y, z, w], the division by |q| a product with 1 / |q|
+  // (numerics 5, as the lockstep kernel's rotation()). Not through Eigen's packets: their 16-byte
+  // load of a quaternion just stored as two doubles missed store forwarding in the scalar
+  // path's hottest function (perf, session 11).
+  const double w0 = q.w(), x0 = q.x(), y0 = q.y(), z0 = q.z();
+  const double n2 = (x0 * x0 + z0 * z0) + (y0 * y0 + w0 * w0);
+  double w = w0, x = x0, y = y0, z = z0;
+  if (n2 > 0.0) {
+    const double s = 1.0 / std::sqrt(n2);
+    w = w0 * s;
+    x = x0 * s;
+    y = y0 * s;
+    z = z0 * s;
+  }
+  const double tx = 2.0 * x, ty = 2.0 * y, tz = 2.0 * z;
+  const double twx = tx * w, twy = ty * w, twz = tz * w;
+  const double txx = tx * x, txy = ty * x, txz = tz * x;
+  const double tyy = ty * y, tyz = tz * y, tzz = tz * z;
+  Eigen::Matrix3d R;
+  R << 1.0 - (tyy + tzz), txy - twz, txz + twy,  //
+      txy + twz, 1.0 - (txx + tzz), tyz - twx,   //
+      txz - twy, tyz + twx, 1.0 - (txx + tyy);
+  return R;
 }
 
 Eigen::Vector4d quaternion_derivative(const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
@@ -70,7 +100,7 @@ Eigen::Vector3d euler_rates(const Eigen::Vector3d& e, const Eigen::Vector3d& w) 
 void normalize_attitude(StateVector& x) {
   auto q = x.segment<4>(idx::attitude);
   const double n = q.norm();
-  q /= (q[0] < 0.0 ? -n : n);
+  q *= 1.0 / (q[0] < 0.0 ? -n : n);
 }
 
 }  // namespace quadmc::model

@@ -24,10 +24,11 @@ void moment_integrals(double x, double& i0, double& i1, double& i2) {
     double term = 1.0;  // (-2x)^k / k!
     i0 = i1 = i2 = 0.0;
     for (int k = 0; k < kSeriesTerms; ++k) {
-      i0 += term * x / (k + 1);
-      i1 += term * x * x / (k + 2);
-      i2 += term * x * x * x / (k + 3);
-      term *= -2.0 * x / (k + 1);
+      const double* inv = kSeriesInverse.v;  // 1 / n
+      i0 += term * x * inv[k + 1];
+      i1 += term * x * x * inv[k + 2];
+      i2 += term * x * x * x * inv[k + 3];
+      term *= -2.0 * x * inv[k + 1];
       if (std::abs(term) < kSeriesTermTiny) break;
     }
     return;

@@ -20,6 +20,14 @@ namespace quadmc {
 //    (quadmc/model/pow.hpp: table-driven exp(p log x), within 1.1 ulp of the correctly rounded
 //    value, the same bits in every lane of every vector width) instead of glibc's pow (within
 //    0.52 ulp); every flight with wind or turbulence moves in the last bits.
-inline constexpr int kNumericsVersion = 4;
+// 5: session 11: the Euler angles (euler_from_rotation: the controller's measurement, the
+//    observers' sample, the recorded trajectory) use model::atan2 (quadmc/model/atan2.hpp:
+//    table-driven, within 0.55 ulp of the correctly rounded atan2, the pitch's asin as an atan2
+//    within 1.3 ulp) instead of glibc's atan2 and asin, so the lockstep kernel computes them at
+//    its width with the same bits; and the model's divisions by a configuration constant (mass,
+//    inertias, the motor's resistance, torque constant and speed-loop denominator), by |q| and
+//    by |v_w| are products with the reciprocal, and so are the Dryden series' divisions by
+//    small integers (1/n from a table, dryden_series.hpp). Every flight moves in the last bits.
+inline constexpr int kNumericsVersion = 5;
 
 }  // namespace quadmc

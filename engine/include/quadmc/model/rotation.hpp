@@ -21,12 +21,16 @@ Eigen::Matrix3d rotation_from_euler(const Eigen::Vector3d& euler);
 Eigen::Quaterniond quaternion_from_euler(const Eigen::Vector3d& euler);
 
 // Inverse of rotation_from_euler: theta = asin(R(1,0)) in [-pi/2, pi/2],
-// gamma = atan2(-R(1,2), R(1,1)), psi = atan2(-R(2,0), R(0,0)).
+// gamma = atan2(-R(1,2), R(1,1)), psi = atan2(-R(2,0), R(0,0)), with model::atan2 (atan2.hpp,
+// within 1 ulp or so; asin as an atan2), the same bits on every path.
 Eigen::Vector3d euler_from_rotation(const Eigen::Matrix3d& R);
 Eigen::Vector3d euler_from_quaternion(const Eigen::Quaterniond& q);
 
-// Body -> inertial rotation of the state's (possibly slightly non-unit) quaternion.
+// Body -> inertial rotation of the state's (possibly slightly non-unit) quaternion: Eigen's
+// q.normalized().toRotationMatrix() with the division by |q| a product with 1 / |q| (numerics 5,
+// as the lockstep kernel).
 Eigen::Matrix3d rotation_of(const StateVector& x);
+Eigen::Matrix3d rotation_of(const Eigen::Quaterniond& q);
 
 // Quaternion kinematics q_dot = 0.5 q (x) [0, Omega] (Omega in body axes), returned as
 // [qw, qx, qy, qz] to match the state layout.

@@ -1,8 +1,8 @@
 // One lockstep batch: the kernel steps every lane and works out, at its width, the Dryden filter
-// (Kernel::turbulence; the scales' powers by Kernel::pow), the sample's motor outputs
-// (StepIO::motor) and the divergence checks' quick pass (StepIO::fine). The rest (controller,
-// the Dryden scales' memo, ground contact, the full checks, the rest of the per-step sample,
-// observers) runs lane by lane on the scalar path's own code (sample.hpp), and what a
+// (Kernel::turbulence; the scales' powers by Kernel::pow), the sample's Euler angles and motor
+// outputs (StepIO::euler, motor) and the divergence checks' quick pass (StepIO::fine). The rest
+// (controller, the Dryden scales' memo, ground contact, the full checks, the rest of the per-step
+// sample, observers) runs lane by lane on the scalar path's own code (sample.hpp), and what a
 // configuration's lanes share (the gust speed, the turbulence draws, the reference, the desired
 // velocity) once per group and step.
 #include "batch.hpp"
@@ -73,6 +73,15 @@ class Batch {
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) rot_[(3 * i + j) * B_ + l] = R_[l](i, j);
   }
+  // euler_ holds the Euler angles of R_: the kernel's after a step, these where the batch set R_
+  // itself (the start, a lane held on the ground). The controller and the sample read them.
+  void set_euler(int l) {
+    const Eigen::Vector3d e = model::euler_from_rotation(R_[l]);
+    for (int i = 0; i < 3; ++i) euler_[i * B_ + l] = e[i];
+  }
+  Eigen::Vector3d euler(int l) const {
+    return {euler_[l], euler_[B_ + l], euler_[2 * B_ + l]};
+  }
   double& X(int i, int l) { return x_[i * B_ + l]; }
   Member& mem(int l) { return member_[mem_[l]]; }
   const GroupPlan& plan(int l) { return *member_[mem_[l]].plan; }
@@ -119,6 +128,7 @@ class Batch {
   Consts k_{};
   alignas(64) double x_[idx::size * kMaxLanes] = {};
   alignas(64) double rot_[9 * kMaxLanes] = {};
+  alignas(64) double euler_[3 * kMaxLanes] = {};
   alignas(64) double motor_[8 * kMaxLanes] = {};
   alignas(64) double fine_[kMaxLanes] = {};
   alignas(64) double limit_sq_[3 * kMaxLanes] = {};
@@ -194,6 +204,7 @@ void Batch::fly() {
     scatter(l);
     R_[l] = model::rotation_of(xs_[l]);
     set_rotation(l);
+    set_euler(l);
     ground_[l].rest_pose = xs_[l];
     const model::turbulence::State& ts0 = plan(l).ts0;
     const double s0[4] = {ts0.u, ts0.v, ts0.w1, ts0.w2};
@@ -223,7 +234,8 @@ void Batch::fly() {
     }
   }
 
-  StepIO io{x_, rot_, motor_, fine_, limit_sq_, cmd_, turb_, fac_, profile_, gust_, 0.0, dt};
+  StepIO io{x_,    rot_, euler_,   motor_, fine_, limit_sq_, cmd_,
+            turb_, fac_, profile_, gust_,  0.0,   dt};
   model::Outputs motors;  // a lane's motor outputs from the kernel
   for (long n = 0; n < n_steps; ++n) {
     int live = 0;
@@ -237,7 +249,8 @@ void Batch::fly() {
         if (!alive_[l]) continue;
         guarded(l, t, [&] {
           const control::Update up =
-              control::update(plan(l).gains, cs_[l], detail::measure(xs_[l], R_[l]), mem(l).ref, t);
+              control::update(plan(l).gains, cs_[l], detail::measure(xs_[l], R_[l], euler(l)),
+                              mem(l).ref, t);
           cs_[l] = up.state;
           u_[l].rotor_speed_cmd = up.rotor_speed_cmd;
           for (int r = 0; r < kRotors; ++r) cmd_[r * B_ + l] = up.rotor_speed_cmd[r];
@@ -277,6 +290,7 @@ void Batch::fly() {
         scatter(l);
         R_[l] = model::rotation_of(x);
         set_rotation(l);
+        set_euler(l);
       } else {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j) R_[l](i, j) = rot_[(3 * i + j) * B_ + l];
@@ -297,7 +311,7 @@ void Batch::fly() {
             motors.motor_current[r] = motor_[(4 + r) * B_ + l];
           }
           detail::fill_sample(sample_[l], *plan(l).plant, with_wind_[l], t, x, R_[l], u_[l],
-                              mem(l).step.desired, motors);
+                              mem(l).step.desired, motors, euler(l));
           for (Observer* o : run.observers) o->on_step(sample_[l]);
         });
         if (!alive_[l]) continue;

@@ -21,6 +21,9 @@ void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::
   k.inertia[0][l] = v.inertia.Ixx;
   k.inertia[1][l] = v.inertia.Iyy;
   k.inertia[2][l] = v.inertia.Izz;
+  k.inv_mass[l] = 1.0 / v.mass;
+  k.inv_rotor_inertia[l] = 1.0 / v.rotor_inertia;
+  for (int i = 0; i < 3; ++i) k.inv_inertia[i][l] = 1.0 / k.inertia[i][l];
   for (int i = 0; i < 3; ++i) k.drag[i][l] = v.drag_coeff[i];
   k.back_emf[l] = m.back_emf;
   k.resistance[l] = m.resistance;
@@ -28,8 +31,10 @@ void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::
   k.speed_kp[l] = m.speed_kp;
   k.speed_kd[l] = m.speed_kd;
   k.voltage_max[l] = m.voltage_max;
+  k.inv_resistance[l] = 1.0 / m.resistance;
+  k.inv_torque_constant[l] = 1.0 / m.torque_constant;
   k.kr[l] = m.torque_constant / m.resistance;
-  k.bldc_den[l] = v.rotor_inertia + k.kr[l] * m.speed_kd;
+  k.inv_bldc_den[l] = 1.0 / (v.rotor_inertia + k.kr[l] * m.speed_kd);
   k.ff_coeff[l] = m.resistance * v.drag_torque_coeff;
   k.pressure_coeff[l] = cfg.wind.pressure_coeff;
   const double r = v.body_radius;

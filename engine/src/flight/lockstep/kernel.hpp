@@ -20,12 +20,16 @@ struct Consts {
   double arm_thrust[kMaxLanes];  // thrust_coeff * arm_length
   double drag_torque_coeff[kMaxLanes], rotor_inertia[kMaxLanes];
   double inertia[3][kMaxLanes];  // Ixx, Iyy, Izz
+  // Reciprocals, multiplied where the model divides (numerics 5): 1 / mass, 1 / rotor_inertia,
+  // 1 / Ixx, 1 / Iyy, 1 / Izz.
+  double inv_mass[kMaxLanes], inv_rotor_inertia[kMaxLanes], inv_inertia[3][kMaxLanes];
   double drag[3][kMaxLanes];     // A_x, A_y, A_z
   // Motor (bldc unless ideal).
   double back_emf[kMaxLanes], resistance[kMaxLanes], torque_constant[kMaxLanes];
   double speed_kp[kMaxLanes], speed_kd[kMaxLanes], voltage_max[kMaxLanes];
-  double kr[kMaxLanes];        // torque_constant / resistance
-  double bldc_den[kMaxLanes];  // rotor_inertia + kr * speed_kd
+  double inv_resistance[kMaxLanes], inv_torque_constant[kMaxLanes];
+  double kr[kMaxLanes];            // torque_constant / resistance
+  double inv_bldc_den[kMaxLanes];  // 1 / (rotor_inertia + kr * speed_kd)
   double ff_coeff[kMaxLanes];  // resistance * drag_torque_coeff
   // Wind.
   double pressure_coeff[kMaxLanes];
@@ -40,6 +44,7 @@ struct Consts {
 struct StepIO {
   double* x;                 // [17][B] in: state at t; out: after the step, normalised, w >= 0
   double* rotation;          // [9][B] out: rotation_of(x_out), R(i, j) at [3 i + j]
+  double* euler;             // [3][B] out: euler_from_rotation(R_out): gamma, theta, psi
   double* motor;             // [8][B] out: motor_outputs(x_out, command): voltages, then currents
   double* fine;              // [B] out: 1 if check_divergence(x_out) certainly passes, else 0
   const double* limit_sq;    // [3][B] quick_limit_sq of max_speed, max_rate, max_distance

@@ -8,22 +8,26 @@
 //   3x3 R * v: rows 0 and 1 ((a0 + a1) + a2), row 2 (a0 + (a1 + a2)) (the packet and the scalar
 //   remainder); R^T * v, dot and norm of 3-vectors: (a0 + a1) + a2; the norm of the state's
 //   quaternion segment [w, x, y, z]: (w^2 + y^2) + (x^2 + z^2); Quaterniond::normalized() over the
-//   coefficients [x, y, z, w]: (x^2 + z^2) + (y^2 + w^2), then a division (not a reciprocal).
+//   coefficients [x, y, z, w]: (x^2 + z^2) + (y^2 + w^2). Where the model divides by a
+//   configuration constant, |q|, |v_w| or the step's quaternion norm, both paths multiply by the
+//   reciprocal (numerics 5); the constants' reciprocals are worked out once (Consts).
 // No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
-// correctly rounded on every width. The wind profile's and the Dryden scales' pow is model::pow
-// (quadmc/model/pow.hpp), the scalar path's own function, whose lanes compute the same operations
-// at every width; the Dryden filter's exp and expm1 (and the closed forms of its noise series,
-// turbulence::moment_integrals) are the scalar path's glibc calls, made lane by lane. Branches
-// of the scalar code are bit-mask selects. Every configuration value is a lane of its own
+// correctly rounded on every width. The transcendental functions here, the wind profile's and the
+// Dryden scales' pow and the Euler angles' atan2, are model::pow and model::atan2
+// (quadmc/model/pow.hpp, atan2.hpp), the scalar path's own functions, whose lanes compute the same
+// operations at every width; the Dryden filter's exp and expm1 (and the closed forms of its noise
+// series, turbulence::moment_integrals) are the scalar path's glibc calls, made lane by lane.
+// Branches of the scalar code are bit-mask selects. Every configuration value is a lane of its own
 // (Consts), so lanes of different samples share a batch.
 //
 // No inline symbol shared with other translation units is instantiated here: one built with
 // AVX-512 could be picked by the linker for the baseline code. The lane type and every function
-// live in the instruction set's own namespace, model::pow has internal linkage; besides it only
-// GCC's vector extensions, the builtins sqrt, exp, expm1 and memcpy, and the out-of-line
-// turbulence::moment_integrals are used.
+// live in the instruction set's own namespace, model::pow and atan2 have internal linkage; besides
+// them only GCC's vector extensions, the builtins sqrt, exp, expm1 and memcpy, and the out-of-line
+// turbulence::moment_integrals are used (atan2.hpp calls glibc's atan2 for special values).
 
 #include "kernel.hpp"
+#include "quadmc/model/atan2.hpp"
 #include "quadmc/model/dryden_series.hpp"
 #include "quadmc/model/pow.hpp"
 
@@ -187,14 +191,14 @@ struct Rot {
   L<B> r[3][3];
 };
 
-// Eigen's Quaterniond(w, x, y, z).normalized().toRotationMatrix() (model::rotation_of).
+// model::rotation_of(Quaterniond(w, x, y, z)): Eigen's toRotationMatrix() of q * (1 / |q|).
 template <int B>
 QL Rot<B> rotation(const L<B>& w0, const L<B>& x0, const L<B>& y0, const L<B>& z0) {
   const L<B> n2 = (x0 * x0 + z0 * z0) + (y0 * y0 + w0 * w0);
   const M<B> pos = gt(n2, 0.0);
-  const L<B> s = sqrt(n2);
-  const L<B> w = sel(pos, w0 / s, w0), x = sel(pos, x0 / s, x0), y = sel(pos, y0 / s, y0),
-             z = sel(pos, z0 / s, z0);
+  const L<B> s = 1.0 / sqrt(n2);
+  const L<B> w = sel(pos, w0 * s, w0), x = sel(pos, x0 * s, x0), y = sel(pos, y0 * s, y0),
+             z = sel(pos, z0 * s, z0);
   const L<B> tx = 2.0 * x, ty = 2.0 * y, tz = 2.0 * z;
   const L<B> twx = tx * w, twy = ty * w, twz = tz * w;
   const L<B> txx = tx * x, txy = ty * x, txz = tz * x;
@@ -221,9 +225,9 @@ struct Lanes {
 template <int B>
 struct KL {
   L<B> mass, gravity, thrust_coeff, arm_thrust, drag_torque_coeff, rotor_inertia;
-  L<B> inertia[3], drag[3];
-  L<B> back_emf, resistance, torque_constant, speed_kp, speed_kd, voltage_max, kr, bldc_den,
-      ff_coeff;
+  L<B> inertia[3], drag[3], inv_mass, inv_rotor_inertia, inv_inertia[3];
+  L<B> back_emf, inv_resistance, torque_constant, inv_torque_constant, speed_kp, speed_kd,
+      voltage_max, kr, inv_bldc_den, ff_coeff;
   L<B> pressure_coeff, area_base, area_lateral, direction[3], profile_ref_altitude,
       profile_exponent;
 };
@@ -243,19 +247,23 @@ QL KL<B> lanes_of(const Consts& k) {
   QL_LOAD(arm_thrust);
   QL_LOAD(drag_torque_coeff);
   QL_LOAD(rotor_inertia);
+  QL_LOAD(inv_mass);
+  QL_LOAD(inv_rotor_inertia);
   for (int i = 0; i < 3; ++i) {
     QL_LOAD(inertia[i]);
+    QL_LOAD(inv_inertia[i]);
     QL_LOAD(drag[i]);
     QL_LOAD(direction[i]);
   }
   QL_LOAD(back_emf);
-  QL_LOAD(resistance);
+  QL_LOAD(inv_resistance);
   QL_LOAD(torque_constant);
+  QL_LOAD(inv_torque_constant);
   QL_LOAD(speed_kp);
   QL_LOAD(speed_kd);
   QL_LOAD(voltage_max);
   QL_LOAD(kr);
-  QL_LOAD(bldc_den);
+  QL_LOAD(inv_bldc_den);
   QL_LOAD(ff_coeff);
   QL_LOAD(pressure_coeff);
   QL_LOAD(area_base);
@@ -288,19 +296,21 @@ template <int B>
 QL MotorLanes<B> motor(const Consts& k, const KL<B>& c, const L<B>& w, const L<B>& wc) {
   if (k.ideal) {
     const L<B> w2 = (c.drag_torque_coeff * w) * w;
-    return {c.back_emf * w + ((c.ff_coeff * w) * w) / c.torque_constant, w2 / c.torque_constant,
+    return {c.back_emf * w + ((c.ff_coeff * w) * w) * c.inv_torque_constant,
+            w2 * c.inv_torque_constant,
             bc<B>(0.0)};
   }
   const L<B> ff =
-      k.feedforward ? c.back_emf * wc + ((c.ff_coeff * wc) * wc) / c.torque_constant : bc<B>(0.0);
+      k.feedforward ? c.back_emf * wc + ((c.ff_coeff * wc) * wc) * c.inv_torque_constant
+                    : bc<B>(0.0);
   const L<B> u0 = ff + c.speed_kp * (wc - w);
   const L<B> drag = (c.drag_torque_coeff * w) * abs(w);
-  const L<B> wd = (c.kr * (u0 - c.back_emf * w) - drag) / c.bldc_den;
+  const L<B> wd = (c.kr * (u0 - c.back_emf * w) - drag) * c.inv_bldc_den;
   const L<B> U = u0 - c.speed_kd * wd;
   const M<B> in_range = ge(U, 0.0) & le(U, c.voltage_max);
   const L<B> volt = sel(in_range, U, clamp0(U, c.voltage_max));
-  const L<B> amp = (volt - c.back_emf * w) / c.resistance;
-  return {volt, amp, sel(in_range, wd, (c.torque_constant * amp - drag) / c.rotor_inertia)};
+  const L<B> amp = (volt - c.back_emf * w) * c.inv_resistance;
+  return {volt, amp, sel(in_range, wd, (c.torque_constant * amp - drag) * c.inv_rotor_inertia)};
 }
 
 // model::derivative (dynamics.cpp) for B lanes; `gust` is every lane's MeanWind::gust_speed(t).
@@ -343,7 +353,8 @@ QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& g
   // wind_force_inertial with n = R e_y.
   const L<B> speed = sqrt((vw[0] * vw[0] + vw[1] * vw[1]) + vw[2] * vw[2]);
   const M<B> calm = eq(speed, 0.0);
-  const L<B> e0 = vw[0] / speed, e1 = vw[1] / speed, e2 = vw[2] / speed;
+  const L<B> inv_speed = 1.0 / speed;
+  const L<B> e0 = vw[0] * inv_speed, e1 = vw[1] * inv_speed, e2 = vw[2] * inv_speed;
   const L<B> cw = min1(abs((R[0][1] * e0 + R[1][1] * e1) + R[2][1] * e2));
   const L<B> area = c.area_base * cw + c.area_lateral * sqrt(1.0 - cw * cw);
   const L<B> scale = (c.pressure_coeff * area) * speed;
@@ -375,7 +386,7 @@ QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& g
   const L<B> mV[3] = {m * V[0], m * V[1], m * V[2]};
   const L<B> cv[3] = {Om[1] * mV[2] - Om[2] * mV[1], Om[2] * mV[0] - Om[0] * mV[2],
                       Om[0] * mV[1] - Om[1] * mV[0]};
-  for (int i = 0; i < 3; ++i) dx[3 + i] = (F[i] + C * (-cv[i])) / m;
+  for (int i = 0; i < 3; ++i) dx[3 + i] = (F[i] + C * (-cv[i])) * c.inv_mass;
   // quaternion_derivative of the unnormalised q.
   const L<B> qc[3] = {qy * Om[2] - qz * Om[1], qz * Om[0] - qx * Om[2], qx * Om[1] - qy * Om[0]};
   dx[6] = -0.5 * ((qx * Om[0] + qy * Om[1]) + qz * Om[2]);
@@ -383,7 +394,7 @@ QL void derivative(const Consts& k, const KL<B>& c, const L<B>* f, const L<B>& g
   const L<B> IOm[3] = {c.inertia[0] * Om[0], c.inertia[1] * Om[1], c.inertia[2] * Om[2]};
   const L<B> ci[3] = {Om[1] * IOm[2] - Om[2] * IOm[1], Om[2] * IOm[0] - Om[0] * IOm[2],
                       Om[0] * IOm[1] - Om[1] * IOm[0]};
-  for (int i = 0; i < 3; ++i) dx[10 + i] = (Mt[i] + C * (-ci[i])) / c.inertia[i];
+  for (int i = 0; i < 3; ++i) dx[10 + i] = (Mt[i] + C * (-ci[i])) * c.inv_inertia[i];
   for (int r = 0; r < 4; ++r) dx[13 + r] = w_dot[r];
 }
 
@@ -421,12 +432,23 @@ template <int B>
   L<B>* q = x.x + 6;
   const L<B> n = sqrt((q[0] * q[0] + q[2] * q[2]) + (q[1] * q[1] + q[3] * q[3]));
   const L<B> dn = sel(lt(q[0], 0.0), -n, n);
-  for (int i = 0; i < 4; ++i) q[i] = q[i] / dn;
+  const L<B> inv_dn = 1.0 / dn;
+  for (int i = 0; i < 4; ++i) q[i] = q[i] * inv_dn;
   for (int r = 0; r < 4; ++r) x.x[13 + r] = max0(x.x[13 + r]);
   const Rot<B> R = rotation(q[0], q[1], q[2], q[3]);
   for (int i = 0; i < 17; ++i) store(io.x + i * B, x.x[i]);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) store(io.rotation + (3 * i + j) * B, R.r[i][j]);
+  // model::euler_from_rotation of the new rotation, for the observers' sample.
+  {
+    double r[5][B];
+    store(r[0], R.r[1][0]);
+    store(r[1], R.r[1][2]);
+    store(r[2], R.r[1][1]);
+    store(r[3], R.r[2][0]);
+    store(r[4], R.r[0][0]);
+    model::euler_lanes<B>(r[0], r[1], r[2], r[3], r[4], io.euler, io.euler + B, io.euler + 2 * B);
+  }
   // check_divergence's quick pass (divergence.cpp): a finite state, |V|^2, |Omega|^2 and |xi|^2
   // under quick_limit_sq, and R(1, 1) >= 0. A lane that passes would get Status::ok; for any
   // other the caller runs check_divergence itself.
@@ -473,12 +495,12 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
   M<B> on;
   for (int i = 0; i < B; ++i) on.set(i, -1);
   for (int k = 0; k < ts::kSeriesTerms; ++k) {
-    const double k1 = k + 1, k2 = k + 2, k3 = k + 3;
+    const double* inv = ts::kSeriesInverse.v;  // 1 / n
     const L<B> tx = term * x, txx = tx * x;
-    i0 = sel(on, i0 + tx / k1, i0);
-    i1 = sel(on, i1 + txx / k2, i1);
-    i2 = sel(on, i2 + txx * x / k3, i2);
-    term = sel(on, term * (-2.0 * x / k1), term);
+    i0 = sel(on, i0 + tx * inv[k + 1], i0);
+    i1 = sel(on, i1 + txx * inv[k + 2], i1);
+    i2 = sel(on, i2 + (txx * x) * inv[k + 3], i2);
+    term = sel(on, term * ((-2.0 * x) * inv[k + 1]), term);
     const M<B> tiny = lt(abs(term), ts::kSeriesTermTiny);
     on = on & ~tiny;
     bool any = false;

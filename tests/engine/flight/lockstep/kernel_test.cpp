@@ -4,10 +4,11 @@
 // part (the renormalisation's sign), an unnormalised quaternion, rotor speeds slightly below zero
 // (the clip) and far above the command (voltage saturation at 0 and at the maximum), zero wind,
 // feed-forward off, the speed loop's D term, ideal motors. Every level this CPU runs, every width;
-// also the motors' outputs at the new state against model::motor_outputs, the quick divergence
-// pass against check_divergence, the kernel's wind profile (Kernel::profile) against
-// MeanWind::profile_factor, and its Dryden filter (Kernel::turbulence), powers (Kernel::pow) and
-// series (Kernel::moments) against the scalar filter's own.
+// also the Euler angles and the motors' outputs at the new state against euler_from_rotation and
+// model::motor_outputs, the quick divergence pass against check_divergence, the kernel's wind
+// profile (Kernel::profile) against MeanWind::profile_factor, and its Dryden filter
+// (Kernel::turbulence), powers (Kernel::pow) and series (Kernel::moments) against the scalar
+// filter's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -96,8 +97,8 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
     for (int round = 0; round < 40; ++round) {
       const double t = 0.37 * round;  // before, during and after the gusts
       Case c[8];
-      alignas(64) double x[idx::size * 8], rot[9 * 8], motor[8 * 8], fine[8], limit_sq[3 * 8],
-          cmd[4 * 8], turb[3 * 8], fac[5 * 8], prof[8], gust[3 * 8];
+      alignas(64) double x[idx::size * 8], rot[9 * 8], euler[3 * 8], motor[8 * 8], fine[8],
+          limit_sq[3 * 8], cmd[4 * 8], turb[3 * 8], fac[5 * 8], prof[8], gust[3 * 8];
       Limits limits[8];
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
@@ -125,7 +126,7 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
             << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
             << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
             << prof[l];
-      const StepIO io{x, rot, motor, fine, limit_sq, cmd, turb, fac, prof, gust, t, h};
+      const StepIO io{x, rot, euler, motor, fine, limit_sq, cmd, turb, fac, prof, gust, t, h};
       kern.step(k, io);
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
@@ -140,6 +141,10 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
             ASSERT_TRUE(same(rot[(3 * i + j) * B + l], R(i, j))) << where << ", R" << i << j;
+        const Eigen::Vector3d e = model::euler_from_rotation(R);
+        for (int i = 0; i < 3; ++i)
+          ASSERT_TRUE(same(euler[i * B + l], e[i]))
+              << where << ", euler " << i << ": " << euler[i * B + l] << " vs " << e[i];
         // The quick pass is check_divergence's verdict wherever no norm is within 4 eps of its
         // limit (never, in random states) and no limit is negative.
         const bool ok = check_divergence(want, R, limits[l]).status == Status::ok;
@@ -197,8 +202,9 @@ TEST(LockstepKernel, TheQuickDivergencePassFailsEveryNonFiniteLane) {
   for_each_kernel([&](Simd level, int B, const Kernel& kern) {
     for (int i = 0; i < idx::size; ++i) {
       for (const double b : bad) {
-        alignas(64) double x[idx::size * 8], rot[9 * 8], motor[8 * 8], fine[8], limit_sq[3 * 8],
-            cmd[4 * 8] = {}, turb[3 * 8] = {}, fac[5 * 8], prof[8] = {}, gust[3 * 8] = {};
+        alignas(64) double x[idx::size * 8], rot[9 * 8], euler[3 * 8], motor[8 * 8], fine[8],
+            limit_sq[3 * 8], cmd[4 * 8] = {}, turb[3 * 8] = {}, fac[5 * 8], prof[8] = {},
+                                     gust[3 * 8] = {};
         const model::StateVector hover = model::initial_state();
         for (int l = 0; l < B; ++l) {
           for (int j = 0; j < idx::size; ++j) x[j * B + l] = hover[j];
@@ -207,7 +213,7 @@ TEST(LockstepKernel, TheQuickDivergencePassFailsEveryNonFiniteLane) {
         }
         const int lane = (i + 1) % B;
         x[i * B + lane] = b;
-        kern.step(k, {x, rot, motor, fine, limit_sq, cmd, turb, fac, prof, gust, 0.0, 1e-3});
+        kern.step(k, {x, rot, euler, motor, fine, limit_sq, cmd, turb, fac, prof, gust, 0.0, 1e-3});
         for (int l = 0; l < B; ++l)
           ASSERT_EQ(fine[l], l == lane ? 0.0 : 1.0)
               << simd_name(level) << " x" << B << ", x[" << i << "] = " << b << " in lane " << lane
