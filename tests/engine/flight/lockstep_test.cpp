@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "engine/flight/recorder.hpp"
+#include "quadmc/control/linearisation.hpp"
 
 namespace quadmc::flight {
 namespace {
@@ -278,6 +279,15 @@ TEST(Lockstep, GroundedIdealMotorsAndCalmAirToo) {
   FlightConfig calm;
   calm.scenario.duration = 5.5;  // no turbulence, the paper's gusts and manoeuvre
   check(calm, specs, 16, "no turbulence");
+  // Held on the ground with rotors that differ: the rotor speed limit below the hover speed,
+  // and a yaw error so large that two rotors are commanded below it. Their torques turn the
+  // kernel's step, the ground puts the rest pose back, and the controller and the sample must
+  // read the rest pose's Euler angles, not the step's.
+  FlightConfig pinned = calm;
+  pinned.scenario.duration = 1.0;
+  pinned.scenario.desired_yaw = 3.0;
+  pinned.controller.max_rotor_speed = 0.95 * control::linearise_hover(pinned.vehicle).hover_speed;
+  EXPECT_EQ(count(check(pinned, specs, 19, "grounded, rotors apart"), Status::grounded), 10);
   FlightConfig raw = calm;
   raw.controller.derivative = DerivativeKind::raw;
   raw.motor.speed_feedforward = false;
