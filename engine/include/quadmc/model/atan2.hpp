@@ -125,8 +125,8 @@ template <int B>
     v[i] = atan2_detail::pick(r10[i] < -1.0, -1.0,
                               atan2_detail::pick(1.0 < r10[i], 1.0, r10[i]));  // std::clamp
     // 1 - v^2: directly where v^2 < 1/4 (one rounding near 1), else (1 - v)(1 + v) (1 - v exact).
-    const double w = atan2_detail::pick(std::fabs(v[i]) < 0.5, 1.0 - v[i] * v[i],
-                                        (1.0 - v[i]) * (1.0 + v[i]));
+    const double w =
+        atan2_detail::pick(std::fabs(v[i]) < 0.5, 1.0 - v[i] * v[i], (1.0 - v[i]) * (1.0 + v[i]));
     cv[i] = std::sqrt(w);
     y[i] = -r12[i];
     y2[i] = -r20[i];

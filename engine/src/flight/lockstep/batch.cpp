@@ -79,9 +79,7 @@ class Batch {
     const Eigen::Vector3d e = model::euler_from_rotation(R_[l]);
     for (int i = 0; i < 3; ++i) euler_[i * B_ + l] = e[i];
   }
-  Eigen::Vector3d euler(int l) const {
-    return {euler_[l], euler_[B_ + l], euler_[2 * B_ + l]};
-  }
+  Eigen::Vector3d euler(int l) const { return {euler_[l], euler_[B_ + l], euler_[2 * B_ + l]}; }
   double& X(int i, int l) { return x_[i * B_ + l]; }
   Member& mem(int l) { return member_[mem_[l]]; }
   const GroupPlan& plan(int l) { return *member_[mem_[l]].plan; }
@@ -248,9 +246,8 @@ void Batch::fly() {
       for (int l = 0; l < n_; ++l) {
         if (!alive_[l]) continue;
         guarded(l, t, [&] {
-          const control::Update up =
-              control::update(plan(l).gains, cs_[l], detail::measure(xs_[l], R_[l], euler(l)),
-                              mem(l).ref, t);
+          const control::Update up = control::update(
+              plan(l).gains, cs_[l], detail::measure(xs_[l], R_[l], euler(l)), mem(l).ref, t);
           cs_[l] = up.state;
           u_[l].rotor_speed_cmd = up.rotor_speed_cmd;
           for (int r = 0; r < kRotors; ++r) cmd_[r * B_ + l] = up.rotor_speed_cmd[r];

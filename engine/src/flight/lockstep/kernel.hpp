@@ -23,14 +23,14 @@ struct Consts {
   // Reciprocals, multiplied where the model divides (numerics 5): 1 / mass, 1 / rotor_inertia,
   // 1 / Ixx, 1 / Iyy, 1 / Izz.
   double inv_mass[kMaxLanes], inv_rotor_inertia[kMaxLanes], inv_inertia[3][kMaxLanes];
-  double drag[3][kMaxLanes];     // A_x, A_y, A_z
+  double drag[3][kMaxLanes];  // A_x, A_y, A_z
   // Motor (bldc unless ideal).
   double back_emf[kMaxLanes], resistance[kMaxLanes], torque_constant[kMaxLanes];
   double speed_kp[kMaxLanes], speed_kd[kMaxLanes], voltage_max[kMaxLanes];
   double inv_resistance[kMaxLanes], inv_torque_constant[kMaxLanes];
   double kr[kMaxLanes];            // torque_constant / resistance
   double inv_bldc_den[kMaxLanes];  // 1 / (rotor_inertia + kr * speed_kd)
-  double ff_coeff[kMaxLanes];  // resistance * drag_torque_coeff
+  double ff_coeff[kMaxLanes];      // resistance * drag_torque_coeff
   // Wind.
   double pressure_coeff[kMaxLanes];
   double area_base[kMaxLanes];     // fill_base * pi * r * r
