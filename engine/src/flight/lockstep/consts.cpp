@@ -26,7 +26,6 @@ void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::
   for (int i = 0; i < 3; ++i) k.inv_inertia[i][l] = 1.0 / k.inertia[i][l];
   for (int i = 0; i < 3; ++i) k.drag[i][l] = v.drag_coeff[i];
   k.back_emf[l] = m.back_emf;
-  k.resistance[l] = m.resistance;
   k.torque_constant[l] = m.torque_constant;
   k.speed_kp[l] = m.speed_kp;
   k.speed_kd[l] = m.speed_kd;

@@ -25,7 +25,7 @@ struct Consts {
   double inv_mass[kMaxLanes], inv_rotor_inertia[kMaxLanes], inv_inertia[3][kMaxLanes];
   double drag[3][kMaxLanes];  // A_x, A_y, A_z
   // Motor (bldc unless ideal).
-  double back_emf[kMaxLanes], resistance[kMaxLanes], torque_constant[kMaxLanes];
+  double back_emf[kMaxLanes], torque_constant[kMaxLanes];
   double speed_kp[kMaxLanes], speed_kd[kMaxLanes], voltage_max[kMaxLanes];
   double inv_resistance[kMaxLanes], inv_torque_constant[kMaxLanes];
   double kr[kMaxLanes];            // torque_constant / resistance

@@ -439,7 +439,8 @@ template <int B>
   for (int i = 0; i < 17; ++i) store(io.x + i * B, x.x[i]);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) store(io.rotation + (3 * i + j) * B, R.r[i][j]);
-  // model::euler_from_rotation of the new rotation, for the observers' sample.
+  // model::euler_from_rotation of the new rotation, for the observers' sample and the
+  // controller's next measurement.
   {
     double r[5][B];
     store(r[0], R.r[1][0]);
