@@ -6,12 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include "support/tolerance.hpp"
+#include "support/ulps.hpp"
 
 namespace quadmc::model {
 namespace {
@@ -22,17 +22,8 @@ const double kAsinUlps = test::tol_strict(test::tolerance::kAsinUlps);
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// |r - ref| in units in the last place of the double nearest ref (subnormal ulps below 2^-1022).
-long double ulps(double r, long double ref) {
-  int e = 0;
-  std::frexp(static_cast<double>(ref), &e);
-  const long double ulp = std::fabs(ref) < 0x1p-1022L ? 0x1p-1074L : std::ldexp(1.0L, e - 53);
-  return std::fabs(static_cast<long double>(r) - ref) / ulp;
-}
-
-bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
-}
+using test::same_bits;
+using test::ulps;
 
 double atan2_of(double y, double x) {
   double r;
