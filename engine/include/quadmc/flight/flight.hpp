@@ -4,10 +4,12 @@
 // A flight is a pure function of (config, factors, turbulence stream seed); nothing is shared.
 
 #include <Eigen/Core>
+#include <memory>
 #include <span>
 #include <string>
 
 #include "quadmc/config/params.hpp"
+#include "quadmc/flight/lane_observer.hpp"
 #include "quadmc/model/state.hpp"
 #include "quadmc/random/stream.hpp"
 
@@ -61,6 +63,19 @@ class Observer {
   // False if this observer never reads StepSample::wind_inertial: when no observer does, the
   // flight loop leaves it NaN and saves the wind's evaluation at every step.
   virtual bool reads_wind() const { return true; }
+  // False if on_step does nothing (an observer of on_start and on_finish only): a lockstep batch
+  // then fills no sample for it.
+  virtual bool reads_steps() const { return true; }
+  // An observer a lockstep batch may observe together with the other lanes' observers of its kind
+  // returns a key shared by that kind (null, the default: on_step lane by lane), and
+  // observe_lanes gives their LaneObservers: lanes[l] is lane l's observer of this kind (this one
+  // among them) or null, lanes.size() the batch's width; null if it cannot. A lane observer sees
+  // each step as if it came first in its run's observer list, and never reads the wind.
+  virtual const void* lane_kind() const { return nullptr; }
+  virtual std::unique_ptr<LaneObservers> observe_lanes(std::span<Observer* const> lanes) const {
+    (void)lanes;
+    return nullptr;
+  }
 };
 
 struct Limits {

@@ -9,8 +9,10 @@
 // own configuration values. Every run's outcome and every sample its observers see equal, bit for
 // bit, what flight::fly gives for that run alone with a fresh copy of the same turbulence stream,
 // whatever its lane, the batch width, the instruction set and the other runs
-// (tests/engine/flight/lockstep_test.cpp). Only the RK4 integrator is batched; dopri5 runs are
-// flown one by one with flight::fly.
+// (tests/engine/flight/lockstep_test.cpp). Lane observers (Observer::lane_kind, the runner's
+// metrics) are handed the batch's arrays after each step instead, the same values
+// (lane_observer_test.cpp). Only the RK4 integrator is batched; dopri5 runs are flown one by one
+// with flight::fly.
 
 #include <span>
 #include <string>

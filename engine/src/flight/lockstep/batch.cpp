@@ -4,12 +4,16 @@
 // (controller, the Dryden scales' memo, ground contact, the full checks, the rest of the per-step
 // sample, observers) runs lane by lane on the scalar path's own code (sample.hpp), and what a
 // configuration's lanes share (the gust speed, the turbulence draws, the reference, the desired
-// velocity) once per group and step.
+// velocity) once per group and step. Observers that can be observed at once (lane observers,
+// flight.hpp: the runner's metrics) get the batch's arrays after each step instead of a sample
+// per lane, and observers of no step (reads_steps) get neither.
 #include "batch.hpp"
 
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "../sample.hpp"
 #include "consts.hpp"
@@ -63,11 +67,26 @@ class Batch {
   void fly();
 
  private:
+  // One kind of lane observer: its observer in each lane (or null) and their LaneObservers.
+  struct LaneKind {
+    const void* key = nullptr;
+    Observer* lanes[kMaxLanes] = {};
+    std::unique_ptr<LaneObservers> observers;
+  };
+  void sort_observers(int l);
+  void observe_lanes();
+  void lane_values(double t);
+  void observe_step(double t);
+  void release_stopped();
   void turbulence(double dt);
   void set_altitude(int l, const model::turbulence::AltitudeScales& a) {
     altitude_[l] = a;
     const double v[4] = {a.Lw, a.Luv, a.sigma_w, a.sigma_uv};
     for (int i = 0; i < 4; ++i) alt_[i * B_ + l] = v[i];
+  }
+  void get_rotation(int l) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R_[l](i, j) = rot_[(3 * i + j) * B_ + l];
   }
   void set_rotation(int l) {
     for (int i = 0; i < 3; ++i)
@@ -90,14 +109,22 @@ class Batch {
   void scatter(int l) {
     for (int i = 0; i < idx::size; ++i) X(i, l) = xs_[l][i];
   }
-  // The lane stops: no more observers, and its state rests (finite, whatever it was).
+  // The lane stops: no more observers, and before the next step (once the lane observers saw
+  // this one) its state rests (finite, whatever it was).
   void stop(int l) {
     alive_[l] = false;
     --mem(l).live;
-    xs_[l] = model::initial_state();
-    scatter(l);
-    for (int r = 0; r < kRotors; ++r) cmd_[r * B_ + l] = 0.0;
-    for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = 0.0;
+    to_rest_[l] = true;
+  }
+  void rest_stopped() {
+    for (int l = 0; l < n_; ++l) {
+      if (!to_rest_[l]) continue;
+      to_rest_[l] = false;
+      xs_[l] = model::initial_state();
+      scatter(l);
+      for (int r = 0; r < kRotors; ++r) cmd_[r * B_ + l] = 0.0;
+      for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = 0.0;
+    }
   }
   void fail(int l, const char* what, double t) {
     out_[l]->status = Status::error;
@@ -153,6 +180,17 @@ class Batch {
   StepSample sample_[kMaxLanes];
   bool with_wind_[kMaxLanes] = {};
   bool alive_[kMaxLanes] = {};
+  bool to_rest_[kMaxLanes] = {};
+  // Each lane's observers of every step one by one (sample_), and the lane observers' kinds.
+  std::vector<Observer*> step_observers_[kMaxLanes];
+  std::vector<LaneKind> kinds_;
+  bool released_[kMaxLanes] = {};  // the lane observers gave the lane's observers back their state
+  // The lane observers' values beyond the kernel's arrays, [quantity][lane].
+  alignas(64) double velocity_inertial_[3 * kMaxLanes] = {};
+  alignas(64) double desired_[3 * kMaxLanes] = {};
+  bool maneuvering_[kMaxLanes] = {};
+  int saturated_[kMaxLanes] = {};
+  double maneuver_start_[kMaxLanes] = {}, voltage_max_[kMaxLanes] = {};  // each lane's config
   long next_check_[kMaxLanes] = {};  // the next step count at which a lane checks its limit
 };
 
@@ -167,7 +205,7 @@ void Batch::turbulence(double dt) {
     power_base_[l] = 1.0;  // a lane with nothing to work out
     altitude_moved_[l] = false;
     if (l >= n_ || !alive_[l]) continue;
-    h_ft_[l] = tb::altitude_ft(cfg(l).wind.turbulence, xs_[l][idx::position + 1]);
+    h_ft_[l] = tb::altitude_ft(cfg(l).wind.turbulence, X(idx::position + 1, l));
     if (altitude_[l].h_ft == h_ft_[l]) continue;
     power_base_[l] = tb::altitude_base(h_ft_[l]);
     altitude_moved_[l] = moved = true;
@@ -186,6 +224,95 @@ void Batch::turbulence(double dt) {
     for (int i = 0; i < 3; ++i) u_[l].turbulence[i] = turb_[i * B_ + l];
 }
 
+// Lane l's observers of every step one by one, and its lane observers into their kinds (a kind's
+// second observer in one lane opens another of that kind).
+void Batch::sort_observers(int l) {
+  for (Observer* o : run_[l]->observers) {
+    if (!o->reads_steps()) continue;
+    const void* key = o->lane_kind();
+    if (!key) {
+      step_observers_[l].push_back(o);
+      continue;
+    }
+    std::size_t k = 0;
+    while (k < kinds_.size() && (kinds_[k].key != key || kinds_[k].lanes[l])) ++k;
+    if (k == kinds_.size()) kinds_.emplace_back().key = key;
+    kinds_[k].lanes[l] = o;
+  }
+}
+
+// Each kind's LaneObservers, from the lanes still flying after on_start (a lane that failed
+// there is released at once); a kind that cannot be observed at once goes lane by lane.
+void Batch::observe_lanes() {
+  for (std::size_t k = 0; k < kinds_.size();) {
+    LaneKind& kind = kinds_[k];
+    Observer* first = nullptr;
+    for (int l = 0; l < n_; ++l) {
+      if (!alive_[l]) kind.lanes[l] = nullptr;
+      if (!first) first = kind.lanes[l];
+    }
+    if (first) kind.observers = first->observe_lanes(std::span<Observer* const>(kind.lanes, B_));
+    if (first && !kind.observers)
+      for (int l = 0; l < n_; ++l)
+        if (kind.lanes[l]) step_observers_[l].push_back(kind.lanes[l]);
+    if (!kind.observers)
+      kinds_.erase(kinds_.begin() + static_cast<std::ptrdiff_t>(k));
+    else
+      ++k;
+  }
+  for (int l = 0; l < n_; ++l) released_[l] = !alive_[l];
+}
+
+// The values of every lane the kernel's arrays do not hold, as fill_sample works them out.
+void Batch::lane_values(double t) {
+  for (int l = 0; l < B_; ++l) {
+    const Eigen::Vector3d& desired = mem(l).step.desired;
+    for (int i = 0; i < 3; ++i) desired_[i * B_ + l] = desired[i];
+  }
+  for (int l = 0; l < B_; ++l) {
+    maneuvering_[l] = t >= maneuver_start_[l];  // flight::maneuvering
+    int saturated = 0;
+    for (int r = 0; r < kRotors; ++r) {
+      const double v = motor_[r * B_ + l];
+      saturated += (v <= 0.0 || v >= voltage_max_[l]) ? 1 : 0;
+    }
+    saturated_[l] = saturated;
+  }
+}
+
+// The lane observers see the step every lane flying at its start took (a lane that stopped at it
+// is released after). An exception there fails every lane the kind still observes.
+void Batch::observe_step(double t) {
+  const LaneStep step{B_,        t,
+                      x_,        velocity_inertial_,
+                      euler_,    cmd_,
+                      motor_,    motor_ + 4 * B_,
+                      desired_,  maneuvering_,
+                      saturated_};
+  for (LaneKind& kind : kinds_) {
+    try {
+      kind.observers->on_step(step);
+    } catch (const std::exception& e) {
+      for (int l = 0; l < n_; ++l)
+        if (kind.lanes[l] && alive_[l]) fail(l, e.what(), t);
+    } catch (...) {
+      for (int l = 0; l < n_; ++l)
+        if (kind.lanes[l] && alive_[l]) fail(l, "unknown exception", t);
+    }
+  }
+  release_stopped();
+}
+
+// Every stopped lane's lane observers get their state back, once.
+void Batch::release_stopped() {
+  for (int l = 0; l < n_; ++l) {
+    if (alive_[l] || released_[l]) continue;
+    released_[l] = true;
+    for (LaneKind& kind : kinds_)
+      if (kind.lanes[l]) kind.observers->release(l);
+  }
+}
+
 void Batch::fly() {
   const GroupPlan& shape = *member_[0].plan;  // every member fits it
   const double dt = shape.dt;
@@ -198,6 +325,8 @@ void Batch::fly() {
   for (int l = 0; l < B_; ++l) {
     if (l < n_) next_check_[l] = run_[l]->limits.check_every;
     set_lane(k_, l, cfg(l), *plan(l).plant);
+    maneuver_start_[l] = cfg(l).scenario.maneuver_start;
+    voltage_max_[l] = cfg(l).motor.voltage_max;
     xs_[l] = model::initial_state();
     scatter(l);
     R_[l] = model::rotation_of(xs_[l]);
@@ -222,6 +351,7 @@ void Batch::fly() {
     fac_[2 * B_ + l] = f.drag ? 1.0 : 0.0;
     fac_[3 * B_ + l] = f.wind ? 1.0 : 0.0;
     fac_[4 * B_ + l] = f.rotor_inertia ? 1.0 : 0.0;
+    sort_observers(l);
     for (const Observer* o : run_[l]->observers) with_wind_[l] = with_wind_[l] || o->reads_wind();
     if (!run_[l]->observers.empty()) {
       guarded(l, t, [&] {
@@ -232,8 +362,11 @@ void Batch::fly() {
     }
   }
 
+  observe_lanes();
+  rest_stopped();
+
   StepIO io{x_,    rot_, euler_,   motor_, fine_, limit_sq_, cmd_,
-            turb_, fac_, profile_, gust_,  0.0,   dt};
+            turb_, fac_, profile_, gust_,  0.0,   dt,        velocity_inertial_};
   model::Outputs motors;  // a lane's motor outputs from the kernel
   for (long n = 0; n < n_steps; ++n) {
     int live = 0;
@@ -245,6 +378,8 @@ void Batch::fly() {
         if (member_[m].live) member_[m].ref = reference(member_[m].plan->group->cfg->scenario, t);
       for (int l = 0; l < n_; ++l) {
         if (!alive_[l]) continue;
+        gather(l);
+        get_rotation(l);
         guarded(l, t, [&] {
           const control::Update up = control::update(
               plan(l).gains, cs_[l], detail::measure(xs_[l], R_[l], euler(l)), mem(l).ref, t);
@@ -258,6 +393,8 @@ void Batch::fly() {
           }
         });
       }
+      release_stopped();  // a lane the controller failed saw its last step before this one
+      rest_stopped();
     }
     // Each group's gust at the kernel's three stage times, its turbulence draws (every lane of
     // a group the same: common random numbers) and the desired velocity at the step's end. A
@@ -280,27 +417,37 @@ void Batch::fly() {
       Outcome& out = *out_[l];
       const LockstepRun& run = *run_[l];
       out.steps = n + 1;
-      gather(l);
+      // The state and rotation are copied out of the arrays only where something reads them
+      // (xs_ and R_ are brought up to date for the controller before its update).
       model::StateVector& x = xs_[l];
-      const Contact contact = apply_ground_contact(ground_[l], x);
+      const double y = X(idx::position + 1, l);
+      const Contact contact = ground_contact(ground_[l], y);
       if (contact == Contact::on_ground) {
+        gather(l);
+        hold_on_ground(ground_[l], x);
         scatter(l);
         R_[l] = model::rotation_of(x);
         set_rotation(l);
         set_euler(l);
-      } else {
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j) R_[l](i, j) = rot_[(3 * i + j) * B_ + l];
+        const Eigen::Vector3d vb = model::velocity_body(x);
+        const Eigen::Vector3d vi = R_[l] * vb;  // as fill_sample multiplies
+        for (int i = 0; i < 3; ++i) velocity_inertial_[i * B_ + l] = vi[i];
+      }
+      const bool needs_state =
+          contact != Contact::on_ground && (fine_[l] == 0.0 || !step_observers_[l].empty());
+      if (needs_state) {
+        gather(l);
+        get_rotation(l);
       }
       // The kernel's quick pass (of the state before a ground hold) stands for the check.
       Verdict verdict;
       if (contact == Contact::on_ground || fine_[l] == 0.0)
         verdict = check_divergence(x, R_[l], run.limits);
       if (verdict.status == Status::ok && contact == Contact::touched_down) {
-        verdict = {Status::crashed, "altitude after lift-off [m]", x[idx::position + 1]};
+        verdict = {Status::crashed, "altitude after lift-off [m]", y};
       }
       out.end_time = t;
-      if (!run.observers.empty()) {
+      if (!step_observers_[l].empty()) {
         guarded(l, t, [&] {
           // The ground holds no rotor speed, so the kernel's outputs are those of x.
           for (int r = 0; r < kRotors; ++r) {
@@ -309,7 +456,7 @@ void Batch::fly() {
           }
           detail::fill_sample(sample_[l], *plan(l).plant, with_wind_[l], t, x, R_[l], u_[l],
                               mem(l).step.desired, motors, euler(l));
-          for (Observer* o : run.observers) o->on_step(sample_[l]);
+          for (Observer* o : step_observers_[l]) o->on_step(sample_[l]);
         });
         if (!alive_[l]) continue;
       }
@@ -330,8 +477,17 @@ void Batch::fly() {
         }
       }
     }
+    if (!kinds_.empty()) {
+      lane_values(t);
+      observe_step(t);
+    }
+    rest_stopped();
   }
   for (int l = 0; l < n_; ++l) {
+    if (!released_[l])
+      for (LaneKind& kind : kinds_)
+        if (kind.lanes[l]) kind.observers->release(l);
+    released_[l] = true;
     if (!alive_[l]) continue;
     Outcome& out = *out_[l];
     out.end_time = t;

@@ -42,18 +42,19 @@ struct Consts {
 
 // State index order of model::StateVector; arrays are [index][lane], `lanes` doubles apart.
 struct StepIO {
-  double* x;                 // [17][B] in: state at t; out: after the step, normalised, w >= 0
-  double* rotation;          // [9][B] out: rotation_of(x_out), R(i, j) at [3 i + j]
-  double* euler;             // [3][B] out: euler_from_rotation(R_out): gamma, theta, psi
-  double* motor;             // [8][B] out: motor_outputs(x_out, command): voltages, then currents
-  double* fine;              // [B] out: 1 if check_divergence(x_out) certainly passes, else 0
-  const double* limit_sq;    // [3][B] quick_limit_sq of max_speed, max_rate, max_distance
-  const double* command;     // [4][B] held rotor speed commands
-  const double* turbulence;  // [3][B] held turbulent wind, inertial
-  const double* factors;     // [5][B] 0/1: centripetal, gyro, drag, wind, rotor_inertia
-  const double* profile;     // [B] MeanWind::profile_factor at the state's altitude (first stage)
-  const double* gust;        // [3][B] MeanWind::gust_speed at t, t + h/2, t + h
-  double t, h;               // the same in every lane
+  double* x;                  // [17][B] in: state at t; out: after the step, normalised, w >= 0
+  double* rotation;           // [9][B] out: rotation_of(x_out), R(i, j) at [3 i + j]
+  double* euler;              // [3][B] out: euler_from_rotation(R_out): gamma, theta, psi
+  double* motor;              // [8][B] out: motor_outputs(x_out, command): voltages, then currents
+  double* fine;               // [B] out: 1 if check_divergence(x_out) certainly passes, else 0
+  const double* limit_sq;     // [3][B] quick_limit_sq of max_speed, max_rate, max_distance
+  const double* command;      // [4][B] held rotor speed commands
+  const double* turbulence;   // [3][B] held turbulent wind, inertial
+  const double* factors;      // [5][B] 0/1: centripetal, gyro, drag, wind, rotor_inertia
+  const double* profile;      // [B] MeanWind::profile_factor at the state's altitude (first stage)
+  const double* gust;         // [3][B] MeanWind::gust_speed at t, t + h/2, t + h
+  double t, h;                // the same in every lane
+  double* velocity_inertial;  // [3][B] out: R_out * velocity_body(x_out) as Eigen multiplies
 };
 
 using StepFn = void (*)(const Consts&, const StepIO&);

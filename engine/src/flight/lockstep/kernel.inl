@@ -297,12 +297,10 @@ QL MotorLanes<B> motor(const Consts& k, const KL<B>& c, const L<B>& w, const L<B
   if (k.ideal) {
     const L<B> w2 = (c.drag_torque_coeff * w) * w;
     return {c.back_emf * w + ((c.ff_coeff * w) * w) * c.inv_torque_constant,
-            w2 * c.inv_torque_constant,
-            bc<B>(0.0)};
+            w2 * c.inv_torque_constant, bc<B>(0.0)};
   }
-  const L<B> ff =
-      k.feedforward ? c.back_emf * wc + ((c.ff_coeff * wc) * wc) * c.inv_torque_constant
-                    : bc<B>(0.0);
+  const L<B> ff = k.feedforward ? c.back_emf * wc + ((c.ff_coeff * wc) * wc) * c.inv_torque_constant
+                                : bc<B>(0.0);
   const L<B> u0 = ff + c.speed_kp * (wc - w);
   const L<B> drag = (c.drag_torque_coeff * w) * abs(w);
   const L<B> wd = (c.kr * (u0 - c.back_emf * w) - drag) * c.inv_bldc_den;
@@ -439,6 +437,11 @@ template <int B>
   for (int i = 0; i < 17; ++i) store(io.x + i * B, x.x[i]);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) store(io.rotation + (3 * i + j) * B, R.r[i][j]);
+  // The sample's inertial velocity, R v (Eigen's R * v, the header of this file).
+  const L<B>* V = x.x + 3;
+  store(io.velocity_inertial + 0 * B, (R.r[0][0] * V[0] + R.r[0][1] * V[1]) + R.r[0][2] * V[2]);
+  store(io.velocity_inertial + 1 * B, (R.r[1][0] * V[0] + R.r[1][1] * V[1]) + R.r[1][2] * V[2]);
+  store(io.velocity_inertial + 2 * B, R.r[2][0] * V[0] + (R.r[2][1] * V[1] + R.r[2][2] * V[2]));
   // model::euler_from_rotation of the new rotation, for the observers' sample and the
   // controller's next measurement.
   {

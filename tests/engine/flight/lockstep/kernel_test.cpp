@@ -98,7 +98,7 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
       const double t = 0.37 * round;  // before, during and after the gusts
       Case c[8];
       alignas(64) double x[idx::size * 8], rot[9 * 8], euler[3 * 8], motor[8 * 8], fine[8],
-          limit_sq[3 * 8], cmd[4 * 8], turb[3 * 8], fac[5 * 8], prof[8], gust[3 * 8];
+          limit_sq[3 * 8], cmd[4 * 8], turb[3 * 8], fac[5 * 8], prof[8], gust[3 * 8], vin[3 * 8];
       Limits limits[8];
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
@@ -126,7 +126,7 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
             << what << ", " << simd_name(level) << " x" << B << ", lane " << l << ", y "
             << x[(idx::position + 1) * B + l] << ": profile " << kernel_prof[l] << " vs "
             << prof[l];
-      const StepIO io{x, rot, euler, motor, fine, limit_sq, cmd, turb, fac, prof, gust, t, h};
+      const StepIO io{x, rot, euler, motor, fine, limit_sq, cmd, turb, fac, prof, gust, t, h, vin};
       kern.step(k, io);
       for (int l = 0; l < B; ++l) {
         const model::Plant& plant = plants[static_cast<std::size_t>(l) % cfgs.size()];
@@ -141,6 +141,12 @@ void check(const std::vector<FlightConfig>& cfgs, const std::string& what) {
         for (int i = 0; i < 3; ++i)
           for (int j = 0; j < 3; ++j)
             ASSERT_TRUE(same(rot[(3 * i + j) * B + l], R(i, j))) << where << ", R" << i << j;
+        // The observers' inertial velocity, as fill_sample multiplies it.
+        const Eigen::Vector3d vb = model::velocity_body(want);
+        const Eigen::Vector3d vi = R * vb;
+        for (int i = 0; i < 3; ++i)
+          ASSERT_TRUE(same(vin[i * B + l], vi[i]))
+              << where << ", velocity_inertial " << i << ": " << vin[i * B + l] << " vs " << vi[i];
         const Eigen::Vector3d e = model::euler_from_rotation(R);
         for (int i = 0; i < 3; ++i)
           ASSERT_TRUE(same(euler[i * B + l], e[i]))
@@ -204,7 +210,7 @@ TEST(LockstepKernel, TheQuickDivergencePassFailsEveryNonFiniteLane) {
       for (const double b : bad) {
         alignas(64) double x[idx::size * 8], rot[9 * 8], euler[3 * 8], motor[8 * 8], fine[8],
             limit_sq[3 * 8], cmd[4 * 8] = {}, turb[3 * 8] = {}, fac[5 * 8], prof[8] = {},
-                                     gust[3 * 8] = {};
+                                     gust[3 * 8] = {}, vin[3 * 8];
         const model::StateVector hover = model::initial_state();
         for (int l = 0; l < B; ++l) {
           for (int j = 0; j < idx::size; ++j) x[j * B + l] = hover[j];
@@ -213,7 +219,8 @@ TEST(LockstepKernel, TheQuickDivergencePassFailsEveryNonFiniteLane) {
         }
         const int lane = (i + 1) % B;
         x[i * B + lane] = b;
-        kern.step(k, {x, rot, euler, motor, fine, limit_sq, cmd, turb, fac, prof, gust, 0.0, 1e-3});
+        kern.step(
+            k, {x, rot, euler, motor, fine, limit_sq, cmd, turb, fac, prof, gust, 0.0, 1e-3, vin});
         for (int l = 0; l < B; ++l)
           ASSERT_EQ(fine[l], l == lane ? 0.0 : 1.0)
               << simd_name(level) << " x" << B << ", x[" << i << "] = " << b << " in lane " << lane
