@@ -40,6 +40,10 @@ set_source_files_properties(src/flight/lockstep/kernel_avx512.cpp PROPERTIES COM
 quadmc_module(study DEPS quadmc::flight)
 quadmc_module(io DEPS quadmc::study LIBS HDF5::HDF5)
 quadmc_module(runner DEPS quadmc::io LIBS TBB::tbb)
+# The metrics' lanes (src/runner/metric_lanes.inl) once per instruction set, as the kernel.
+set_source_files_properties(src/runner/metric_lanes_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(src/runner/metric_lanes_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                            "-mavx512f;-mprefer-vector-width=512")
 
 add_library(quadmc_engine INTERFACE)
 add_library(quadmc::engine ALIAS quadmc_engine)

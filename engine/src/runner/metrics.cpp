@@ -11,27 +11,6 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kDeg = 180.0 / std::numbers::pi;
-constexpr double kNoTilt = 2.0;  // min_cos_tilt_ before any sample of the window (a cosine is <= 1)
-
-// Integrand slots (the order of MetricsAccumulator::Row).
-enum Slot : std::size_t {
-  s_rotor1,
-  s_rotor2,
-  s_rotor3,
-  s_rotor4,
-  s_position_dev,
-  s_velocity_dev,
-  s_roll_dev,
-  s_pitch_dev,
-  s_yaw_dev,
-  s_velocity_error,  // manoeuvre window only
-  s_altitude_error,  // hover window only
-  s_position_error,  // hover window only
-  s_rotor_speed_sq,
-  s_power,
-  s_saturation,
-};
-
 }  // namespace
 
 const std::vector<io::MetricSpec>& metric_specs() {
@@ -136,6 +115,28 @@ double cos_tilt(const flight::StepSample& s) {
   }
   return std::cos(s.euler.x()) * std::cos(s.euler.y());
 }
+
+// A sample as width-1 lanes, its cos_tilt worked out into `tilt`.
+metric_lanes::Signals signals(const flight::StepSample& s, double& tilt) {
+  tilt = cos_tilt(s);
+  metric_lanes::Signals g;
+  g.t = s.t;
+  g.position = s.position.data();
+  g.velocity_inertial = s.velocity_inertial.data();
+  g.euler = s.euler.data();
+  g.rotor_speed = s.rotor_speed.data();
+  g.rotor_speed_cmd = s.rotor_speed_cmd.data();
+  g.motor_voltage = s.motor_voltage.data();
+  g.motor_current = s.motor_current.data();
+  g.desired_velocity = s.desired_velocity.data();
+  g.cos_tilt = &tilt;
+  g.maneuvering = &s.maneuvering;
+  g.voltage_saturated = &s.voltage_saturated;
+  return g;
+}
+
+// The key of MetricsAccumulator's kind (its address).
+constexpr char kLaneKind = 0;
 }  // namespace
 
 void ReferenceTrack::push(const flight::StepSample& s) {
@@ -157,141 +158,71 @@ void ReferenceTrack::push(const flight::StepSample& s) {
 }
 
 MetricsAccumulator::MetricsAccumulator(const FlightConfig& cfg, const ReferenceTrack* reference)
-    : cfg_(cfg), ref_(reference) {}
-
-void MetricsAccumulator::integrands(const flight::StepSample& s, Row& f) const {
-  // Every slot is written (no fill first: its rep stos was a fifth of this function's time).
-  if (ref_ && index_ < ref_->size() && ref_->row(index_)[0] == s.t) {
-    const double* r = ref_->row(index_);
-    for (int k = 0; k < 4; ++k) {
-      const double d = r[1 + k] - s.rotor_speed[k];
-      f[s_rotor1 + k] = d * d;
-    }
-    const Eigen::Vector3d dp(s.position.x() - r[5], s.position.y() - r[6], s.position.z() - r[7]);
-    const Eigen::Vector3d dv(s.velocity_inertial.x() - r[8], s.velocity_inertial.y() - r[9],
-                             s.velocity_inertial.z() - r[10]);
-    f[s_position_dev] = dp.squaredNorm();
-    f[s_velocity_dev] = dv.squaredNorm();
-    const double dr = s.euler.x() - r[11], dq = s.euler.y() - r[12];
-    const double dy = wrap_angle(s.euler.z() - r[13]);
-    f[s_roll_dev] = dr * dr;
-    f[s_pitch_dev] = dq * dq;
-    f[s_yaw_dev] = dy * dy;
-  } else {  // no reference: 0; a reference without this step's row: NaN
-    for (std::size_t j = s_rotor1; j <= s_yaw_dev; ++j) f[j] = ref_ ? kNaN : 0.0;
-  }
-  f[s_velocity_error] = (s.desired_velocity - s.velocity_inertial).squaredNorm();
-  const double dy = s.position.y() - cfg_.scenario.hover_altitude;
-  f[s_altitude_error] = dy * dy;
-  f[s_position_error] = s.position.x() * s.position.x() + dy * dy + s.position.z() * s.position.z();
-  double w2 = 0.0, p = 0.0;
-  for (int k = 0; k < kRotors; ++k) {
-    w2 += s.rotor_speed[k] * s.rotor_speed[k];
-    p += s.motor_voltage[k] * s.motor_current[k];
-  }
-  f[s_rotor_speed_sq] = w2;
-  f[s_power] = p;
-  f[s_saturation] = s.voltage_saturated / static_cast<double>(kRotors);
+    : cfg_(cfg) {
+  const auto& w = cfg.metrics;
+  setup_.window_start[0] = w.window_start - kWindowSlack;
+  setup_.hover_start[0] = w.hover_window_start - kWindowSlack;
+  setup_.maneuver_start[0] = cfg.scenario.maneuver_start + w.maneuver_skip - kWindowSlack;
+  setup_.hover_altitude[0] = cfg.scenario.hover_altitude;
+  setup_.ratio[0] = 1;
+  setup_.reference[0] = reference;
 }
 
 void MetricsAccumulator::on_start(const flight::StepSample& s) {
-  index_ = 0;
-  sum_.fill(0.0);
-  hover_time_ = maneuver_time_ = total_time_ = 0.0;
-  integrands(s, f_prev_);
-  t_prev_ = s.t;
-  prev_maneuvering_ = s.maneuvering;
-  desired_position_ = Eigen::Vector3d(0.0, cfg_.scenario.hover_altitude, 0.0);
-  vd_prev_ = s.desired_velocity;
-  last_position_ = s.position;
-  last_yaw_ = s.euler.z();
-  min_cos_tilt_ = s.t >= cfg_.metrics.window_start - kWindowSlack ? cos_tilt(s) : kNoTilt;
   // The flight checked the ratio before starting; a config it rejects never gets here.
-  ratio_ = flight::control_ratio(cfg_);
-  phase_ = 0;
-  updates_ = saturated_updates_ = 0;
-  period_saturated_ = false;
-  command_jump_sq_ = 0.0;
+  setup_.ratio[0] = flight::control_ratio(cfg_);
+  double tilt;
+  metric_lanes::start(state_, setup_, signals(s, tilt));
 }
 
 void MetricsAccumulator::on_step(const flight::StepSample& s) {
-  ++index_;
-  const bool period_start = phase_ == 0;  // (index_ - 1) % ratio_ == 0, counted, not divided
-  if (++phase_ == ratio_) phase_ = 0;
-  Row f;
-  integrands(s, f);
-  const double h = s.t - t_prev_;
-  // The interval [t_prev_, s.t] belongs to the windows of its left end.
-  const auto& w = cfg_.metrics;
-  const bool in_window = t_prev_ >= w.window_start - kWindowSlack;
-  const bool in_hover =
-      in_window && !prev_maneuvering_ && t_prev_ >= w.hover_window_start - kWindowSlack;
-  const bool in_maneuver = in_window && prev_maneuvering_ &&
-                           t_prev_ >= cfg_.scenario.maneuver_start + w.maneuver_skip - kWindowSlack;
-  if (in_window) {
-    for (std::size_t j = 0; j < kIntegrands; ++j) {
-      if (j == s_velocity_error && !in_maneuver) continue;
-      if ((j == s_altitude_error || j == s_position_error) && !in_hover) continue;
-      sum_[j] += 0.5 * (f_prev_[j] + f[j]) * h;
-    }
-    if (in_hover) hover_time_ += h;
-    if (in_maneuver) maneuver_time_ += h;
-    total_time_ += h;
-  }
-  // acos is decreasing: the largest tilt has the smallest cosine (one acos at the end). Samples
-  // (not intervals) count from the window start on.
-  if (s.t >= w.window_start - kWindowSlack) min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt(s));
-  if (prev_maneuvering_) desired_position_ += 0.5 * (vd_prev_ + s.desired_velocity) * h;
-  f_prev_ = f;
-  t_prev_ = s.t;
-  prev_maneuvering_ = s.maneuvering;
-  vd_prev_ = s.desired_velocity;
-  last_position_ = s.position;
-  last_yaw_ = s.euler.z();
-  // The sample after integrator step n = index_ - 1 carries the command of the update at step
-  // n - n % ratio, made at the interval's left end; a new period begins when n % ratio == 0.
-  // Only the updates (and periods) in the window count.
-  if (!in_window) return;
-  if (period_start) {
-    if (updates_ > 0) {
-      saturated_updates_ += period_saturated_ ? 1 : 0;
-      for (int k = 0; k < kRotors; ++k) {
-        const double d = s.rotor_speed_cmd[k] - last_command_[k];
-        command_jump_sq_ += d * d;
-      }
-    }
-    ++updates_;
-    period_saturated_ = false;
-    last_command_ = s.rotor_speed_cmd;
-  }
-  period_saturated_ = period_saturated_ || s.voltage_saturated > 0;
+  double tilt;
+  metric_lanes::advance(state_, setup_, signals(s, tilt));
+}
+
+const void* MetricsAccumulator::lane_kind() const {
+  return &kLaneKind;
+}
+
+std::unique_ptr<flight::LaneObservers> MetricsAccumulator::observe_lanes(
+    std::span<flight::Observer* const> lanes) const {
+  return metric_lanes::observe(lanes);
 }
 
 MetricValues MetricsAccumulator::finish(const flight::Outcome& own,
                                         flight::Status reference_status) const {
+  using namespace metric_lanes;
+  const State<1>& st = state_;
+  const ReferenceTrack* ref = setup_.reference[0];
   MetricValues m;
   const bool ok = own.status == flight::Status::ok;
   const bool differences = ok && reference_status == flight::Status::ok;
-  if (differences && ref_ && index_ + 1 != ref_->size())
-    throw std::logic_error("a variant flew " + std::to_string(index_ + 1) +
-                           " steps but its reference " + std::to_string(ref_->size()));
-  for (std::size_t j = s_rotor1; j <= s_yaw_dev; ++j) m[j] = differences ? sum_[j] : kNaN;
-  m[rms_velocity_error] = std::sqrt(sum_[s_velocity_error] / maneuver_time_);
-  m[rms_altitude_error_hover] = std::sqrt(sum_[s_altitude_error] / hover_time_);
-  m[rms_position_error_hover] = std::sqrt(sum_[s_position_error] / hover_time_);
-  m[final_position_error] = (last_position_ - desired_position_).norm();
-  m[max_tilt_deg] =
-      min_cos_tilt_ == kNoTilt ? kNaN : std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0)) * kDeg;
-  m[yaw_drift_deg] = wrap_angle(last_yaw_ - cfg_.scenario.desired_yaw) * kDeg;
-  m[int_rotor_speed_sq] = sum_[s_rotor_speed_sq];
-  m[energy_J] = sum_[s_power];
-  m[saturation_fraction] = sum_[s_saturation] / total_time_;
+  if (differences && ref && st.index[0] + 1 != ref->size())
+    throw std::logic_error("a variant flew " + std::to_string(st.index[0] + 1) +
+                           " steps but its reference " + std::to_string(ref->size()));
+  for (std::size_t j = s_rotor1; j <= s_yaw_dev; ++j) m[j] = differences ? st.sum[j][0] : kNaN;
+  m[rms_velocity_error] = std::sqrt(st.sum[s_velocity_error][0] / st.maneuver_time[0]);
+  m[rms_altitude_error_hover] = std::sqrt(st.sum[s_altitude_error][0] / st.hover_time[0]);
+  m[rms_position_error_hover] = std::sqrt(st.sum[s_position_error][0] / st.hover_time[0]);
+  const Eigen::Vector3d last(st.last_position[0][0], st.last_position[1][0],
+                             st.last_position[2][0]);
+  const Eigen::Vector3d desired(st.desired_position[0][0], st.desired_position[1][0],
+                                st.desired_position[2][0]);
+  m[final_position_error] = (last - desired).norm();
+  m[max_tilt_deg] = st.min_cos_tilt[0] == kNoTilt
+                        ? kNaN
+                        : std::acos(std::clamp(st.min_cos_tilt[0], -1.0, 1.0)) * kDeg;
+  m[yaw_drift_deg] = wrap_angle(st.last_yaw[0] - cfg_.scenario.desired_yaw) * kDeg;
+  m[int_rotor_speed_sq] = st.sum[s_rotor_speed_sq][0];
+  m[energy_J] = st.sum[s_power][0];
+  m[saturation_fraction] = st.sum[s_saturation][0] / st.total_time[0];
   // The current (possibly partial) period counts; the first update has no predecessor.
-  const long periods = updates_;
-  const long saturated = saturated_updates_ + (period_saturated_ ? 1 : 0);
+  const long periods = st.updates[0];
+  const long saturated = st.saturated_updates[0] + (st.period_saturated[0] ? 1 : 0);
   m[command_chatter] =
-      updates_ > 1 ? std::sqrt(command_jump_sq_ / (static_cast<double>(updates_ - 1) * kRotors))
-                   : kNaN;
+      st.updates[0] > 1
+          ? std::sqrt(st.command_jump_sq[0] / (static_cast<double>(st.updates[0] - 1) * kRotors))
+          : kNaN;
   m[saturated_update_fraction] =
       periods > 0 ? static_cast<double>(saturated) / static_cast<double>(periods) : kNaN;
   m[failure_time] = ok ? kNaN : own.end_time;

@@ -40,6 +40,7 @@ struct RunClock final : flight::Observer {
   void on_step(const flight::StepSample&) override {}
   void on_finish(const flight::Outcome&) override { end = std::chrono::steady_clock::now(); }
   bool reads_wind() const override { return false; }
+  bool reads_steps() const override { return false; }
   double seconds() const { return std::chrono::duration<double>(end - start).count(); }
 
   double limit;

@@ -17,6 +17,7 @@
 #include "quadmc/config/params.hpp"
 #include "quadmc/flight/flight.hpp"
 #include "quadmc/io/results.hpp"
+#include "quadmc/runner/metric_lanes.hpp"
 
 namespace quadmc::runner {
 
@@ -56,7 +57,7 @@ std::size_t metric_by_name(const std::string& name);
 // The reference variant's per-step signals, preallocated once per thread and reused.
 class ReferenceTrack {
  public:
-  static constexpr std::size_t kStride = 14;  // t, w1..w4, position(3), v_inertial(3), euler(3)
+  static constexpr std::size_t kStride = metric_lanes::kReferenceStride;
   void reserve(std::size_t steps) { data_.reserve(steps * kStride); }
   void clear() { data_.clear(); }
   void push(const flight::StepSample& s);
@@ -83,48 +84,26 @@ class ReferenceRecorder final : public flight::Observer {
 };
 
 // Accumulates every metric of one flight. `reference` is the reference's track for difference
-// metrics, or null when this flight is the reference itself.
+// metrics, or null when this flight is the reference itself. Its arithmetic is metric_lanes' at
+// width 1; a lockstep batch observes its lanes' accumulators at once (observe_lanes).
 class MetricsAccumulator final : public flight::Observer {
  public:
   MetricsAccumulator(const FlightConfig& cfg, const ReferenceTrack* reference);
   void on_start(const flight::StepSample& s) override;
   void on_step(const flight::StepSample& s) override;
   bool reads_wind() const override { return false; }
+  const void* lane_kind() const override;
+  std::unique_ptr<flight::LaneObservers> observe_lanes(
+      std::span<flight::Observer* const> lanes) const override;
 
   // Final values given this run's and its reference's outcomes.
   MetricValues finish(const flight::Outcome& own, flight::Status reference_status) const;
 
  private:
-  static constexpr std::size_t kIntegrands = 15;
-  using Row = std::array<double, kIntegrands>;
-  void integrands(const flight::StepSample& s, Row& f) const;
-
+  friend struct metric_lanes::Access;
   const FlightConfig& cfg_;
-  const ReferenceTrack* ref_;
-  std::size_t index_ = 0;
-  bool ref_mismatch_ = false;
-  double t_prev_ = 0.0;
-  bool prev_maneuvering_ = false;
-  Row f_prev_{};
-  Row sum_{};  // integrals over their windows (phase-restricted ones over the phase's window)
-  // Summed interval lengths of the hover window, the manoeuvre window and the whole window.
-  double hover_time_ = 0.0, maneuver_time_ = 0.0, total_time_ = 0.0;
-  Eigen::Vector3d desired_position_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d vd_prev_ = Eigen::Vector3d::Zero();
-  double last_yaw_ = 0.0;
-  double min_cos_tilt_ = 1.0;  // cos of the largest tilt so far (in the window)
-  // Per control update (every `ratio_` integrator steps, from the flight's own rule).
-  long ratio_ = 1;
-  long phase_ = 0;                 // (index_ - 1) % ratio_ of the next sample
-  long updates_ = 0;               // control periods begun so far
-  long saturated_updates_ = 0;     // of which with a motor at a voltage limit
-  bool period_saturated_ = false;  // the current period has had one
-  double command_jump_sq_ = 0.0;   // sum over updates 2.. and rotors of (w_cmd change)^2
-  RotorArray last_command_{};
+  metric_lanes::Setup<1> setup_;
+  metric_lanes::State<1> state_;
 };
-
-// Wraps an angle difference into [-pi, pi].
-double wrap_angle(double a);
 
 }  // namespace quadmc::runner
