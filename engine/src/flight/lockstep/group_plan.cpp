@@ -43,9 +43,10 @@ void work_out(GroupPlan& p, long n, GroupStep& s) {
   const double dt = p.dt;
   const double t = static_cast<double>(n) * dt;
   const model::MeanWind& wind = p.plant->wind;
-  s.gust[0] = wind.gust_speed(t);
+  s.gust[0] = t == p.end_t ? p.end_gust : wind.gust_speed(t);
   s.gust[1] = wind.gust_speed(t + 0.5 * dt);
-  s.gust[2] = wind.gust_speed(t + dt);
+  p.end_t = t + dt;
+  s.gust[2] = p.end_gust = wind.gust_speed(p.end_t);
   s.desired = desired_velocity(p.group->cfg->scenario, static_cast<double>(n + 1) * dt);
   // The stream gives step k's normals as its k-th draws: every batch gets what one run flown
   // alone draws.

@@ -35,6 +35,9 @@ struct GroupPlan {
   // the desired velocity at the step's end).
   bool shared = false;
   std::vector<double> normals, path;
+  // The last step's end time t + dt and its gust speed: the next step's start n dt is often the
+  // same double, whose gust speed is then known (MeanWind::gust_speed is a function of it).
+  double end_t = -1.0, end_gust = 0.0;
 
   // Whether runs of `o` may share a batch with runs of this group: the same steps, the same
   // control instants, the same kernel branches and the same per-step work.
