@@ -147,10 +147,14 @@ void check(const FlightConfig& cfg, const std::vector<Spec>& specs, const std::s
   std::vector<LaneRecorder> alone(n);
   std::vector<Outcome> alone_out(n);
   for (std::size_t i = 0; i < n; ++i) {
+    // Only a run that throws has an observer of samples one by one: the others' lanes are read
+    // from the batch's arrays alone (no state copied out for a sample).
     Throwing thrower(specs[i].throw_at);
     Observer* obs[] = {&alone[i], &thrower};
     random::Stream rng = stream;
-    alone_out[i] = fly(cfg, specs[i].factors, &rng, obs, specs[i].limits);
+    alone_out[i] =
+        fly(cfg, specs[i].factors, &rng,
+            std::span<Observer* const>(obs, specs[i].throw_at >= 0 ? 2 : 1), specs[i].limits);
   }
   for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
     if (!simd_supported(level)) continue;
@@ -164,7 +168,9 @@ void check(const FlightConfig& cfg, const std::vector<Spec>& specs, const std::s
       for (std::size_t i = 0; i < n; ++i) {
         throwers.emplace_back(specs[i].throw_at);
         obs[i] = {&stepless[i], &rec[i], &throwers[i]};
-        runs[i] = {specs[i].factors, obs[i], specs[i].limits};
+        runs[i] = {specs[i].factors,
+                   std::span<Observer* const>(obs[i].data(), specs[i].throw_at >= 0 ? 3 : 2),
+                   specs[i].limits};
       }
       const std::vector<Outcome> out = fly_lockstep(cfg, runs, &stream, level, lanes);
       for (std::size_t i = 0; i < n; ++i) {
