@@ -13,187 +13,24 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "../sample.hpp"
-#include "consts.hpp"
-#include "quadmc/control/controller.hpp"
+#include "batch_state.hpp"
 #include "quadmc/flight/divergence.hpp"
-#include "quadmc/flight/ground.hpp"
 #include "quadmc/flight/scenario.hpp"
 #include "quadmc/model/motor.hpp"
-#include "quadmc/model/rotation.hpp"
-#include "quadmc/model/turbulence.hpp"
 #include "quadmc/model/wind.hpp"
 
 namespace quadmc::flight::lockstep {
+namespace batch_detail {
 namespace {
-
-namespace idx = model::idx;
 
 std::string failure_message(const Verdict& v, double t) {
   return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
          " s";
 }
 
-// A group as one batch sees it: what its lanes share at the current step.
-struct Member {
-  GroupPlan* plan = nullptr;
-  GroupStep step;  // the draws, the gust speeds and the desired velocity of the current step
-  control::Reference ref;
-  int live = 0;  // lanes still flying
-};
-
-class Batch {
- public:
-  Batch(std::span<const Slot> slots, const Kernel& kernel, int B) : kernel_(kernel), B_(B) {
-    n_ = static_cast<int>(slots.size());
-    for (int l = 0; l < B_; ++l) {
-      const Slot& s = slots[l < n_ ? l : 0];  // a lane past the runs rests, like lane 0's
-      int m = 0;
-      while (m < members_ && member_[m].plan != s.plan) ++m;
-      if (m == members_) {
-        member_[members_].plan = s.plan;
-        ++members_;
-      }
-      mem_[l] = m;
-      if (l < n_) {
-        run_[l] = &s.plan->group->runs[s.run];
-        out_[l] = &s.plan->out[s.run];
-      }
-    }
-  }
-
-  void fly();
-
- private:
-  // One kind of lane observer: its observer in each lane (or null) and their LaneObservers.
-  struct LaneKind {
-    const void* key = nullptr;
-    Observer* lanes[kMaxLanes] = {};
-    std::unique_ptr<LaneObservers> observers;
-  };
-  void sort_observers(int l);
-  void observe_lanes();
-  void lane_values(double t);
-  void observe_step(double t);
-  void release_stopped();
-  void turbulence(double dt);
-  void set_altitude(int l, const model::turbulence::AltitudeScales& a) {
-    altitude_[l] = a;
-    const double v[4] = {a.Lw, a.Luv, a.sigma_w, a.sigma_uv};
-    for (int i = 0; i < 4; ++i) alt_[i * B_ + l] = v[i];
-  }
-  void get_rotation(int l) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) R_[l](i, j) = rot_[(3 * i + j) * B_ + l];
-  }
-  void set_rotation(int l) {
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) rot_[(3 * i + j) * B_ + l] = R_[l](i, j);
-  }
-  // euler_ holds the Euler angles of R_: the kernel's after a step, these where the batch set R_
-  // itself (the start, a lane held on the ground). The controller and the sample read them.
-  void set_euler(int l) {
-    const Eigen::Vector3d e = model::euler_from_rotation(R_[l]);
-    for (int i = 0; i < 3; ++i) euler_[i * B_ + l] = e[i];
-  }
-  Eigen::Vector3d euler(int l) const { return {euler_[l], euler_[B_ + l], euler_[2 * B_ + l]}; }
-  double& X(int i, int l) { return x_[i * B_ + l]; }
-  Member& mem(int l) { return member_[mem_[l]]; }
-  const GroupPlan& plan(int l) { return *member_[mem_[l]].plan; }
-  const FlightConfig& cfg(int l) { return *plan(l).group->cfg; }
-  void gather(int l) {
-    for (int i = 0; i < idx::size; ++i) xs_[l][i] = X(i, l);
-  }
-  void scatter(int l) {
-    for (int i = 0; i < idx::size; ++i) X(i, l) = xs_[l][i];
-  }
-  // The lane stops: no more observers, and before the next step (once the lane observers saw
-  // this one) its state rests (finite, whatever it was).
-  void stop(int l) {
-    alive_[l] = false;
-    --mem(l).live;
-    to_rest_[l] = true;
-  }
-  void rest_stopped() {
-    for (int l = 0; l < n_; ++l) {
-      if (!to_rest_[l]) continue;
-      to_rest_[l] = false;
-      xs_[l] = model::initial_state();
-      scatter(l);
-      for (int r = 0; r < kRotors; ++r) cmd_[r * B_ + l] = 0.0;
-      for (int i = 0; i < 3; ++i) turb_[i * B_ + l] = 0.0;
-    }
-  }
-  void fail(int l, const char* what, double t) {
-    out_[l]->status = Status::error;
-    out_[l]->end_time = t;
-    out_[l]->message = error_message(what, t);
-    stop(l);
-  }
-  template <class F>
-  void guarded(int l, double t, F&& f) {
-    try {
-      f();
-    } catch (const std::exception& e) {
-      fail(l, e.what(), t);
-    } catch (...) {
-      fail(l, "unknown exception", t);
-    }
-  }
-
-  Kernel kernel_;
-  int B_, n_ = 0, members_ = 0;
-  Member member_[kMaxLanes];
-  int mem_[kMaxLanes] = {};
-  const LockstepRun* run_[kMaxLanes] = {};
-  Outcome* out_[kMaxLanes] = {};
-
-  Consts k_{};
-  alignas(64) double x_[idx::size * kMaxLanes] = {};
-  alignas(64) double rot_[9 * kMaxLanes] = {};
-  alignas(64) double euler_[3 * kMaxLanes] = {};
-  alignas(64) double motor_[8 * kMaxLanes] = {};
-  alignas(64) double fine_[kMaxLanes] = {};
-  alignas(64) double limit_sq_[3 * kMaxLanes] = {};
-  alignas(64) double cmd_[kRotors * kMaxLanes] = {};
-  alignas(64) double turb_[3 * kMaxLanes] = {};
-  alignas(64) double fac_[5 * kMaxLanes] = {};
-  alignas(64) double profile_[kMaxLanes] = {};
-  alignas(64) double gust_[3 * kMaxLanes] = {};
-  model::StateVector xs_[kMaxLanes];
-  Eigen::Matrix3d R_[kMaxLanes];
-  model::Inputs u_[kMaxLanes];
-  control::ControllerState cs_[kMaxLanes];
-  GroundState ground_[kMaxLanes];
-  model::turbulence::AltitudeScales altitude_[kMaxLanes];
-  // The kernel's filter: AltitudeScales Lw, Luv, sigma_w, sigma_uv, the step's normals and the
-  // filter's state u, v, w1, w2, each [4][lane].
-  alignas(64) double alt_[4 * kMaxLanes] = {};
-  alignas(64) double normals_[4 * kMaxLanes] = {};
-  alignas(64) double tstate_[4 * kMaxLanes] = {};
-  // The Dryden scales' powers: base [lane], exponents and results [kAltitudeExponents][lane].
-  double h_ft_[kMaxLanes] = {}, power_base_[kMaxLanes] = {};
-  double power_exponent_[2][kMaxLanes] = {}, power_[2][kMaxLanes] = {};
-  bool altitude_moved_[kMaxLanes] = {};
-  StepSample sample_[kMaxLanes];
-  bool with_wind_[kMaxLanes] = {};
-  bool alive_[kMaxLanes] = {};
-  bool to_rest_[kMaxLanes] = {};
-  // Each lane's observers of every step one by one (sample_), and the lane observers' kinds.
-  std::vector<Observer*> step_observers_[kMaxLanes];
-  std::vector<LaneKind> kinds_;
-  bool released_[kMaxLanes] = {};  // the lane observers gave the lane's observers back their state
-  // The lane observers' values beyond the kernel's arrays, [quantity][lane].
-  alignas(64) double velocity_inertial_[3 * kMaxLanes] = {};
-  alignas(64) double desired_[3 * kMaxLanes] = {};
-  bool maneuvering_[kMaxLanes] = {};
-  int saturated_[kMaxLanes] = {};
-  double maneuver_start_[kMaxLanes] = {}, voltage_max_[kMaxLanes] = {};  // each lane's config
-  long next_check_[kMaxLanes] = {};  // the next step count at which a lane checks its limit
-};
-
+}  // namespace
 // Every lane's turbulence for the step of length dt: the Dryden scales of every flying lane
 // whose altitude moved (turbulence::scales' memo, with the two powers worked out for all lanes
 // at once by the kernel's instruction set), then the filter itself by the kernel
@@ -222,95 +59,6 @@ void Batch::turbulence(double dt) {
   kernel_.turbulence(k_, {x_, rot_, gust_, profile_, alt_, normals_, tstate_, turb_, dt});
   for (int l = 0; l < n_; ++l)
     for (int i = 0; i < 3; ++i) u_[l].turbulence[i] = turb_[i * B_ + l];
-}
-
-// Lane l's observers of every step one by one, and its lane observers into their kinds (a kind's
-// second observer in one lane opens another of that kind).
-void Batch::sort_observers(int l) {
-  for (Observer* o : run_[l]->observers) {
-    if (!o->reads_steps()) continue;
-    const void* key = o->lane_kind();
-    if (!key) {
-      step_observers_[l].push_back(o);
-      continue;
-    }
-    std::size_t k = 0;
-    while (k < kinds_.size() && (kinds_[k].key != key || kinds_[k].lanes[l])) ++k;
-    if (k == kinds_.size()) kinds_.emplace_back().key = key;
-    kinds_[k].lanes[l] = o;
-  }
-}
-
-// Each kind's LaneObservers, from the lanes still flying after on_start (a lane that failed
-// there is released at once); a kind that cannot be observed at once goes lane by lane.
-void Batch::observe_lanes() {
-  for (std::size_t k = 0; k < kinds_.size();) {
-    LaneKind& kind = kinds_[k];
-    Observer* first = nullptr;
-    for (int l = 0; l < n_; ++l) {
-      if (!alive_[l]) kind.lanes[l] = nullptr;
-      if (!first) first = kind.lanes[l];
-    }
-    if (first) kind.observers = first->observe_lanes(std::span<Observer* const>(kind.lanes, B_));
-    if (first && !kind.observers)
-      for (int l = 0; l < n_; ++l)
-        if (kind.lanes[l]) step_observers_[l].push_back(kind.lanes[l]);
-    if (!kind.observers)
-      kinds_.erase(kinds_.begin() + static_cast<std::ptrdiff_t>(k));
-    else
-      ++k;
-  }
-  for (int l = 0; l < n_; ++l) released_[l] = !alive_[l];
-}
-
-// The values of every lane the kernel's arrays do not hold, as fill_sample works them out.
-void Batch::lane_values(double t) {
-  for (int l = 0; l < B_; ++l) {
-    const Eigen::Vector3d& desired = mem(l).step.desired;
-    for (int i = 0; i < 3; ++i) desired_[i * B_ + l] = desired[i];
-  }
-  for (int l = 0; l < B_; ++l) {
-    maneuvering_[l] = t >= maneuver_start_[l];  // flight::maneuvering
-    int saturated = 0;
-    for (int r = 0; r < kRotors; ++r) {
-      const double v = motor_[r * B_ + l];
-      saturated += (v <= 0.0 || v >= voltage_max_[l]) ? 1 : 0;
-    }
-    saturated_[l] = saturated;
-  }
-}
-
-// The lane observers see the step every lane flying at its start took (a lane that stopped at it
-// is released after). An exception there fails every lane the kind still observes.
-void Batch::observe_step(double t) {
-  const LaneStep step{B_,        t,
-                      x_,        velocity_inertial_,
-                      euler_,    cmd_,
-                      motor_,    motor_ + 4 * B_,
-                      desired_,  maneuvering_,
-                      saturated_};
-  for (LaneKind& kind : kinds_) {
-    try {
-      kind.observers->on_step(step);
-    } catch (const std::exception& e) {
-      for (int l = 0; l < n_; ++l)
-        if (kind.lanes[l] && alive_[l]) fail(l, e.what(), t);
-    } catch (...) {
-      for (int l = 0; l < n_; ++l)
-        if (kind.lanes[l] && alive_[l]) fail(l, "unknown exception", t);
-    }
-  }
-  release_stopped();
-}
-
-// Every stopped lane's lane observers get their state back, once.
-void Batch::release_stopped() {
-  for (int l = 0; l < n_; ++l) {
-    if (alive_[l] || released_[l]) continue;
-    released_[l] = true;
-    for (LaneKind& kind : kinds_)
-      if (kind.lanes[l]) kind.observers->release(l);
-  }
 }
 
 void Batch::fly() {
@@ -500,11 +248,11 @@ void Batch::fly() {
   }
 }
 
-}  // namespace
+}  // namespace batch_detail
 
 void fly_batch(std::span<const Slot> slots, const Kernel& kernel, int B) {
   try {
-    auto batch = std::make_unique<Batch>(slots, kernel, B);
+    auto batch = std::make_unique<batch_detail::Batch>(slots, kernel, B);
     batch->fly();
   } catch (const std::exception& e) {  // allocation: every run of the batch fails
     for (const auto& s : slots) {
