@@ -12,8 +12,7 @@ namespace quadmc::runner::metric_lanes {
 static_assert(kRotorCount == kRotors);
 namespace {
 
-// Each lane's reference row of the step at sample `index` (the lookup of MetricsAccumulator
-// before numerics 5's lanes, lane by lane).
+// Each lane's reference row of the step at its sample index, lane by lane.
 template <int B>
 void look_up(const Setup<B>& c, const State<B>& st, double t, Step<B>& k) {
   for (int l = 0; l < B; ++l) {
@@ -74,15 +73,13 @@ void advance_at(State<B>& st, const Setup<B>& c, const Signals& s, flight::Simd 
 }  // namespace
 
 // Width 1 at the baseline: the scalar path's own instruction set.
-template <>
-void start<1>(State<1>& st, const Setup<1>& c, const Signals& s) {
+void start(State<1>& st, const Setup<1>& c, const Signals& s) {
   st = State<1>{};
   Step<1> k;
   look_up(c, st, s.t, k);
   sse2::start(st, c, s, k);
 }
-template <>
-void advance<1>(State<1>& st, const Setup<1>& c, const Signals& s) {
+void advance(State<1>& st, const Setup<1>& c, const Signals& s) {
   advance_at(st, c, s, flight::Simd::sse2);
 }
 
@@ -111,12 +108,10 @@ class Lanes final : public flight::LaneObservers {
   }
   void on_step(const flight::LaneStep& s) override {
     namespace idx = model::idx;
-    double cos_tilt[B];
-    for (int l = 0; l < B; ++l) {  // metrics.cpp's cos_tilt of the state, lane by lane
-      const double qx = s.state[(idx::attitude + 1) * B + l];
-      const double qz = s.state[(idx::attitude + 3) * B + l];
-      cos_tilt[l] = 1.0 - 2.0 * (qx * qx + qz * qz);
-    }
+    double tilt[B];
+    for (int l = 0; l < B; ++l)
+      tilt[l] =
+          cos_tilt(s.state[(idx::attitude + 1) * B + l], s.state[(idx::attitude + 3) * B + l]);
     Signals sig;
     sig.t = s.t;
     sig.position = s.state + idx::position * B;
@@ -127,7 +122,7 @@ class Lanes final : public flight::LaneObservers {
     sig.motor_voltage = s.motor_voltage;
     sig.motor_current = s.motor_current;
     sig.desired_velocity = s.desired_velocity;
-    sig.cos_tilt = cos_tilt;
+    sig.cos_tilt = tilt;
     sig.maneuvering = s.maneuvering;
     sig.voltage_saturated = s.voltage_saturated;
     advance_at(state_, setup_, sig, simd_);

@@ -110,8 +110,7 @@ namespace {
 double cos_tilt(const flight::StepSample& s) {
   if (s.state) {
     const auto& x = *s.state;
-    const double qx = x[model::idx::attitude + 1], qz = x[model::idx::attitude + 3];
-    return 1.0 - 2.0 * (qx * qx + qz * qz);
+    return metric_lanes::cos_tilt(x[model::idx::attitude + 1], x[model::idx::attitude + 3]);
   }
   return std::cos(s.euler.x()) * std::cos(s.euler.y());
 }

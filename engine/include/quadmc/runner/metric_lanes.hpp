@@ -100,11 +100,14 @@ struct State {
 // cos of no tilt seen yet (a cosine is <= 1).
 inline constexpr double kNoTilt = 2.0;
 
-// on_start and on_step of every lane.
-template <int B>
-void start(State<B>& st, const Setup<B>& c, const Signals& s);
-template <int B>
-void advance(State<B>& st, const Setup<B>& c, const Signals& s);
+// cos of the tilt from the unit quaternion's x and z: (R_t e_y)_y = 1 - 2 (qx^2 + qz^2).
+inline double cos_tilt(double qx, double qz) {
+  return 1.0 - 2.0 * (qx * qx + qz * qz);
+}
+
+// on_start and on_step at width 1 (MetricsAccumulator's); a batch's widths go through observe.
+void start(State<1>& st, const Setup<1>& c, const Signals& s);
+void advance(State<1>& st, const Setup<1>& c, const Signals& s);
 
 // Lane `from` of a into lane `to` of b.
 template <int A, int C>
