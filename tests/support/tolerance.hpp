@@ -182,6 +182,16 @@ inline constexpr double kPowUlps = 1.1;
 // 0.526 ulp over the test's 400000 pairs, 0.548 over 3e6 in a one-off probe. A wrong table
 // entry, a lost tail or a dropped series term gives 1 ulp or more.
 inline constexpr double kAtan2Ulps = 0.6;
+// model::exp (quadmc/model/exp.hpp) against long double expl: pow.hpp's e^y with y = x exact,
+// so the exp table's and the last rounding's half ulp each: measured 0.999 ulp over 3e6
+// arguments in a one-off probe (|x| from 1e-300 to 700, and near the filter's). A wrong table
+// entry or a truncated polynomial gives 2 ulp or more.
+inline constexpr double kExpUlps = 1.05;
+// model::expm1 against expm1l: the series to x^19 / 19! for |x| <= 1 (Horner's roundings: measured
+// 1.50 ulp, near x = -1), e^x - 1 beyond, where e^x's error of about an ulp of e^x is up to
+// e / (e - 1) = 1.6 ulps of e^x - 1 just past x = 1: measured 1.98 ulp there (3e6 arguments in
+// a one-off probe). A series cut at 1/14! gives ~1e4 ulp at |x| = 1, glibc's exp - 1 near 0 1e10.
+inline constexpr double kExpm1Ulps = 2.1;
 // The Euler pitch, asin v = atan2(v, sqrt(1 - v^2)): the rounding of 1 - v^2 and of its sqrt
 // (a double near 1) moves the angle by up to about v sqrt(1 - v^2) / asin(v) ulp on top of
 // atan2's own error: measured 1.225 ulp over the test's 400000 v (near 0, near +-1, uniform),

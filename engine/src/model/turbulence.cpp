@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadmc/model/exp.hpp"
 #include "quadmc/model/pow.hpp"
 #include "quadmc/model/wind.hpp"
 
@@ -33,7 +34,7 @@ void moment_integrals(double x, double& i0, double& i1, double& i2) {
     }
     return;
   }
-  const double e = std::exp(-2.0 * x);
+  const double e = model::exp(-2.0 * x);
   i0 = (1.0 - e) / 2.0;
   i1 = (1.0 - e * (1.0 + 2.0 * x)) / 4.0;
   i2 = (2.0 - e * (2.0 + 4.0 * x + 4.0 * x * x)) / 8.0;
@@ -126,16 +127,17 @@ State step(const State& s, const Scales& sc, double dt, const double* normals,
   // First order: exact OU update; sqrt(1 - a^2) via expm1 for accuracy at dt << tau.
   // tau_u == tau_v (Dryden low altitude): the same exp and expm1 serve both, the same values.
   const bool uv = sc.tau_v == sc.tau_u;
-  const double au = std::exp(-dt / sc.tau_u), av = uv ? au : std::exp(-dt / sc.tau_v);
-  const double bu = std::sqrt(-std::expm1(-2.0 * dt / sc.tau_u));
-  const double bv = uv ? bu : std::sqrt(-std::expm1(-2.0 * dt / sc.tau_v));
+  // model::exp and expm1 (exp.hpp): the lockstep kernel computes the same bits at its width.
+  const double au = model::exp(-dt / sc.tau_u), av = uv ? au : model::exp(-dt / sc.tau_v);
+  const double bu = std::sqrt(-model::expm1(-2.0 * dt / sc.tau_u));
+  const double bv = uv ? bu : std::sqrt(-model::expm1(-2.0 * dt / sc.tau_v));
   o.u = au * s.u + bu * nu;
   o.v = av * s.v + bv * nv;
   // Second order, scaled coordinates y1 = p^{3/2} x1, y2 = p^{1/2} x2 of x' = [[-p,1],[0,-p]] x +
   // [0,1] xi (p = 1/tau, unit white noise): transition e^{-x} [[1, x], [0, 1]] with x = dt p and
   // noise covariance [[I2, I1], [I1, I0]](x); output (1 - sqrt3) y1 + sqrt3 y2 has unit variance.
   const double x = dt / sc.tau_w;
-  const double a = std::exp(-x);
+  const double a = model::exp(-x);
   const double i0 = moments[0], i1 = moments[1], i2 = moments[2];
   const double l11 = std::sqrt(i2);
   const double l21 = i1 / l11;

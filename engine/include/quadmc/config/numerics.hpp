@@ -28,6 +28,12 @@ namespace quadmc {
 //    inertias, the motor's resistance, torque constant and speed-loop denominator), by |q| and
 //    by |v_w| are products with the reciprocal, and so are the Dryden series' divisions by
 //    small integers (1/n from a table, dryden_series.hpp). Every flight moves in the last bits.
-inline constexpr int kNumericsVersion = 5;
+// 6: session 13: the Dryden filter's exp and expm1 (turbulence::step, and the closed form of
+//    its noise moments) are model::exp and model::expm1 (quadmc/model/exp.hpp: exp from
+//    model::pow's table-driven e^y, within 1 ulp; expm1 by its series to x^19 / 19! for
+//    |x| <= 1, within 2.1 ulp) instead of glibc's, so the lockstep kernel computes them at its
+//    width (they were called lane by lane, 7 % of a turbulent study). Flights with turbulence
+//    move in the last bits; flights without it are unchanged bit for bit.
+inline constexpr int kNumericsVersion = 6;
 
 }  // namespace quadmc

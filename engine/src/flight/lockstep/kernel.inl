@@ -13,22 +13,24 @@
 //   reciprocal (numerics 5); the constants' reciprocals are worked out once (Consts).
 // No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
 // correctly rounded on every width. The transcendental functions here, the wind profile's and the
-// Dryden scales' pow and the Euler angles' atan2, are model::pow and model::atan2
-// (quadmc/model/pow.hpp, atan2.hpp), the scalar path's own functions, whose lanes compute the same
-// operations at every width; the Dryden filter's exp and expm1 (and the closed forms of its noise
-// series, turbulence::moment_integrals) are the scalar path's glibc calls, made lane by lane.
+// Dryden scales' pow, the Euler angles' atan2 and the Dryden filter's exp and expm1, are
+// model::pow, atan2, exp and expm1 (quadmc/model/pow.hpp, atan2.hpp, exp.hpp), the scalar path's
+// own functions, whose lanes compute the same operations at every width; the closed forms of the
+// filter's noise series (turbulence::moment_integrals, rare) are the scalar path's function, called
+// lane by lane.
 // Branches of the scalar code are bit-mask selects. Every configuration value is a lane of its own
 // (Consts), so lanes of different samples share a batch.
 //
 // No inline symbol shared with other translation units is instantiated here: one built with
 // AVX-512 could be picked by the linker for the baseline code. The lane type and every function
-// live in the instruction set's own namespace, model::pow and atan2 have internal linkage; besides
-// them only GCC's vector extensions, the builtins sqrt, exp, expm1 and memcpy, and the out-of-line
-// turbulence::moment_integrals are used (atan2.hpp calls glibc's atan2 for special values).
+// live in the instruction set's own namespace, model::pow, atan2 and exp have internal linkage;
+// besides them only GCC's vector extensions, the builtins sqrt and memcpy, and the out-of-line
+// turbulence::moment_integrals are used (atan2.hpp and exp.hpp call glibc for special values).
 
 #include "kernel.hpp"
 #include "quadmc/model/atan2.hpp"
 #include "quadmc/model/dryden_series.hpp"
+#include "quadmc/model/exp.hpp"
 #include "quadmc/model/pow.hpp"
 
 #ifndef QUADMC_ISA
@@ -517,10 +519,10 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
 }
 
 // The Dryden filter of B lanes (see TurbulenceIO): turbulence.cpp's scales(a, p, airspeed),
-// step(s, sc, dt, normals) and inertial(s, sc, e_w), operation by operation. Only glibc's exp
-// and expm1 are called lane by lane: the scalar path calls them, and they have no lane form with
-// the same bits. tau_v is tau_u (scales() sets both from Luv), so step()'s second exp and expm1
-// (tau_v != tau_u, only when NaN) would repeat the first ones' operations and bits.
+// step(s, sc, dt, normals) and inertial(s, sc, e_w), operation by operation, with model::exp and
+// expm1 at the kernel's width (exp.hpp). tau_v is tau_u (scales() sets both from Luv), so step()'s
+// second exp and expm1 (tau_v != tau_u, only when NaN) would repeat the first ones' operations and
+// bits.
 template <int B>
 void turbulence(const Consts& k, const TurbulenceIO& io) {
   L<B> R[3][3], V[3], gust, profile, dir[3], min_airspeed, alt[4], n[4], st[4];
@@ -550,12 +552,16 @@ void turbulence(const Consts& k, const TurbulenceIO& io) {
   const double dt = io.dt;
   const L<B> arg_a = (-dt) / tau_u, arg_b = (-2.0 * dt) / tau_u;
   const L<B> x = dt / tau_w, arg_w = -x;
+  double a_in[2 * B], a_out[2 * B], e_in[B], e_out[B];  // both exps in one call
+  store(a_in, arg_a);
+  store(a_in + B, arg_w);
+  store(e_in, arg_b);
+  model::exp_lanes<2 * B>(a_in, a_out);
+  model::expm1_lanes<B>(e_in, e_out);
   L<B> au, em, aw;
-  for (int i = 0; i < B; ++i) {
-    au.set(i, __builtin_exp(arg_a.get(i)));
-    em.set(i, __builtin_expm1(arg_b.get(i)));
-    aw.set(i, __builtin_exp(arg_w.get(i)));
-  }
+  load(a_out, au);
+  load(a_out + B, aw);
+  load(e_out, em);
   const L<B> bu = sqrt(-em);
   const L<B> u = au * st[0] + bu * n[0], v = au * st[1] + bu * n[1];
   // Second order: the noise covariance's series (its closed forms where x >= kSeriesBelow).
