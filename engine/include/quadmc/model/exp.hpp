@@ -51,8 +51,26 @@ constexpr double kSeriesLimit = 1.0;  // expm1 by its series for |x| up to here
                             1.0 / 355687428096000.0,
                             1.0 / 6402373705728000.0,
                             1.0 / 121645100408832000.0};
+  // Horner's steps written out: a loop of 17 is past what GCC unrolls completely, and the lanes'
+  // loop around it would then not vectorise.
   double p = c[17];
-  for (int k = 16; k >= 0; --k) p = c[k] + x * p;
+  p = c[16] + x * p;
+  p = c[15] + x * p;
+  p = c[14] + x * p;
+  p = c[13] + x * p;
+  p = c[12] + x * p;
+  p = c[11] + x * p;
+  p = c[10] + x * p;
+  p = c[9] + x * p;
+  p = c[8] + x * p;
+  p = c[7] + x * p;
+  p = c[6] + x * p;
+  p = c[5] + x * p;
+  p = c[4] + x * p;
+  p = c[3] + x * p;
+  p = c[2] + x * p;
+  p = c[1] + x * p;
+  p = c[0] + x * p;
   return x + (x * x) * p;
 }
 
