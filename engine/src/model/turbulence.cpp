@@ -10,8 +10,6 @@
 namespace quadmc::model::turbulence {
 namespace {
 
-constexpr double kFoot = 0.3048;           // m
-constexpr double kMaxAltitudeFt = 1000.0;  // upper end of the low-altitude model
 const double kSqrt3 = std::sqrt(3.0);
 
 }  // namespace
@@ -45,7 +43,7 @@ double altitude_ft(const Turbulence& p, double altitude) {
 }
 
 double altitude_base(double h_ft) {
-  return 0.177 + 0.000823 * h_ft;
+  return kAltitudeBase[0] + kAltitudeBase[1] * h_ft;
 }
 
 AltitudeScales altitude_scales_of(const Turbulence& p, double h_ft, const double power[2]) {

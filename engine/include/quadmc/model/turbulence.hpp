@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include "quadmc/config/params.hpp"
+#include "quadmc/model/dryden_altitude.hpp"
 #include "quadmc/model/dryden_series.hpp"
 #include "quadmc/random/stream.hpp"
 
@@ -44,10 +45,9 @@ struct AltitudeScales {
   double Lw = 0.0, Luv = 0.0, sigma_w = 0.0, sigma_uv = 0.0;
 };
 AltitudeScales altitude_scales(const Turbulence& p, double altitude);
-// Its pieces, for a caller that works out the two powers of many altitudes at once (the lockstep
-// batch, at its kernel's width): h_ft, the base b = 0.177 + 0.000823 h_ft, and the scales from
-// b^kAltitudeExponents[0] and b^kAltitudeExponents[1] (model::pow's values, at any width).
-inline constexpr double kAltitudeExponents[2] = {1.2, 0.4};
+// Its pieces: h_ft, the base b = 0.177 + 0.000823 h_ft, and the scales from b^kAltitudeExponents[0]
+// and b^kAltitudeExponents[1] (model::pow's values, at any width; dryden_altitude.hpp). The
+// lockstep kernel performs the same operations at its width (kernel.inl, turbulence<B>).
 double altitude_ft(const Turbulence& p, double altitude);
 double altitude_base(double h_ft);
 AltitudeScales altitude_scales_of(const Turbulence& p, double h_ft, const double power[2]);

@@ -1,8 +1,8 @@
 // One lockstep batch: the kernel steps every lane and works out, at its width, the Dryden filter
-// (Kernel::turbulence; the scales' powers by Kernel::pow), the sample's Euler angles and motor
+// with its memo of the altitude scales (Kernel::turbulence), the sample's Euler angles and motor
 // outputs (StepIO::euler, motor) and the divergence checks' quick pass (StepIO::fine). The rest
-// (controller, the Dryden scales' memo, ground contact, the full checks, the rest of the per-step
-// sample, observers) runs lane by lane on the scalar path's own code (sample.hpp), and what a
+// (controller, ground contact, the full checks, the rest of the per-step sample, observers) runs
+// lane by lane on the scalar path's own code (sample.hpp), and what a
 // configuration's lanes share (the gust speed, the turbulence draws, the reference, the desired
 // velocity) once per group and step. Observers that can be observed at once (lane observers,
 // flight.hpp: the runner's metrics) get the batch's arrays after each step instead of a sample
@@ -31,31 +31,13 @@ std::string failure_message(const Verdict& v, double t) {
 }
 
 }  // namespace
-// Every lane's turbulence for the step of length dt: the Dryden scales of every flying lane
-// whose altitude moved (turbulence::scales' memo, with the two powers worked out for all lanes
-// at once by the kernel's instruction set), then the filter itself by the kernel
-// (Kernel::turbulence: scales, step and inertial, the same operations lane by lane).
+// Every lane's turbulence for the step of length dt, by the kernel (Kernel::turbulence: the
+// memo of the altitude scales, scales, step and inertial, the same operations lane by lane) with
+// the group's draws.
 void Batch::turbulence(double dt) {
   namespace tb = model::turbulence;
-  bool moved = false;
-  for (int l = 0; l < B_; ++l) {
-    power_base_[l] = 1.0;  // a lane with nothing to work out
-    altitude_moved_[l] = false;
-    if (l >= n_ || !alive_[l]) continue;
-    h_ft_[l] = tb::altitude_ft(cfg(l).wind.turbulence, X(idx::position + 1, l));
-    if (altitude_[l].h_ft == h_ft_[l]) continue;
-    power_base_[l] = tb::altitude_base(h_ft_[l]);
-    altitude_moved_[l] = moved = true;
-  }
-  if (moved)
-    for (int e = 0; e < 2; ++e) kernel_.pow(power_base_, power_exponent_[e], power_[e]);
-  for (int l = 0; l < B_; ++l) {
-    if (altitude_moved_[l]) {
-      const double power[2] = {power_[0][l], power_[1][l]};
-      set_altitude(l, tb::altitude_scales_of(cfg(l).wind.turbulence, h_ft_[l], power));
-    }
+  for (int l = 0; l < B_; ++l)
     for (int i = 0; i < tb::kNormalsPerStep; ++i) normals_[i * B_ + l] = mem(l).step.normals[i];
-  }
   kernel_.turbulence(k_, {x_, rot_, gust_, profile_, alt_, normals_, tstate_, turb_, dt});
   for (int l = 0; l < n_; ++l)
     for (int i = 0; i < 3; ++i) u_[l].turbulence[i] = turb_[i * B_ + l];
@@ -68,8 +50,6 @@ void Batch::fly() {
   const bool turbulent = shape.turbulent, ideal = shape.ideal;
   double t = 0.0;
 
-  for (int e = 0; e < 2; ++e)
-    for (int l = 0; l < B_; ++l) power_exponent_[e][l] = model::turbulence::kAltitudeExponents[e];
   for (int l = 0; l < B_; ++l) {
     if (l < n_) next_check_[l] = run_[l]->limits.check_every;
     set_lane(k_, l, cfg(l), *plan(l).plant);

@@ -64,9 +64,8 @@ class Batch {
   void release_stopped();
   void turbulence(double dt);
   void set_altitude(int l, const model::turbulence::AltitudeScales& a) {
-    altitude_[l] = a;
-    const double v[4] = {a.Lw, a.Luv, a.sigma_w, a.sigma_uv};
-    for (int i = 0; i < 4; ++i) alt_[i * B_ + l] = v[i];
+    const double v[5] = {a.h_ft, a.Lw, a.Luv, a.sigma_w, a.sigma_uv};
+    for (int i = 0; i < 5; ++i) alt_[i * B_ + l] = v[i];
   }
   void get_rotation(int l) {
     for (int i = 0; i < 3; ++i)
@@ -151,16 +150,12 @@ class Batch {
   model::Inputs u_[kMaxLanes];
   control::ControllerState cs_[kMaxLanes];
   GroundState ground_[kMaxLanes];
-  model::turbulence::AltitudeScales altitude_[kMaxLanes];
-  // The kernel's filter: AltitudeScales Lw, Luv, sigma_w, sigma_uv, the step's normals and the
-  // filter's state u, v, w1, w2, each [4][lane].
-  alignas(64) double alt_[4 * kMaxLanes] = {};
+  // The kernel's filter: the memo of the altitude scales (AltitudeScales h_ft, Lw, Luv, sigma_w,
+  // sigma_uv, [5][lane], which the kernel keeps), the step's normals and the filter's state u, v,
+  // w1, w2, each [4][lane].
+  alignas(64) double alt_[5 * kMaxLanes] = {};
   alignas(64) double normals_[4 * kMaxLanes] = {};
   alignas(64) double tstate_[4 * kMaxLanes] = {};
-  // The Dryden scales' powers: base [lane], exponents and results [kAltitudeExponents][lane].
-  double h_ft_[kMaxLanes] = {}, power_base_[kMaxLanes] = {};
-  double power_exponent_[2][kMaxLanes] = {}, power_[2][kMaxLanes] = {};
-  bool altitude_moved_[kMaxLanes] = {};
   StepSample sample_[kMaxLanes];
   bool with_wind_[kMaxLanes] = {};
   bool alive_[kMaxLanes] = {};

@@ -3,6 +3,7 @@
 
 #include <numbers>
 
+#include "quadmc/model/turbulence.hpp"
 #include "quadmc/model/wind.hpp"
 
 namespace quadmc::flight {
@@ -43,6 +44,8 @@ void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::
   k.profile_ref_altitude[l] = cfg.wind.profile_ref_altitude;
   k.profile_exponent[l] = cfg.wind.profile_exponent;
   k.min_airspeed[l] = cfg.wind.turbulence.min_airspeed;
+  k.min_altitude[l] = cfg.wind.turbulence.min_altitude;
+  k.sigma_w[l] = model::turbulence::altitude_scales(cfg.wind.turbulence, 0.0).sigma_w;
 }
 
 lockstep::Consts lockstep::consts_of(const FlightConfig& cfg, const model::Plant& plant) {

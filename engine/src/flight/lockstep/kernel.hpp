@@ -38,6 +38,8 @@ struct Consts {
   double direction[3][kMaxLanes];  // MeanWind::direction()
   double profile_ref_altitude[kMaxLanes], profile_exponent[kMaxLanes];
   double min_airspeed[kMaxLanes];  // wind.turbulence.min_airspeed
+  double min_altitude[kMaxLanes];  // wind.turbulence.min_altitude
+  double sigma_w[kMaxLanes];       // turbulence::AltitudeScales::sigma_w (0.1 w20)
 };
 
 // State index order of model::StateVector; arrays are [index][lane], `lanes` doubles apart.
@@ -60,13 +62,15 @@ struct StepIO {
 using StepFn = void (*)(const Consts&, const StepIO&);
 
 // The Dryden filter over one step of length dt, as the scalar loop calls it: the airspeed
-// |R v - gust profile e_w|, turbulence::scales(altitude, p, airspeed), step() and inertial().
+// |R v - gust profile e_w|, turbulence::scales(p, altitude, airspeed, memo) with the memo of the
+// altitude scales, step() and inertial().
 struct TurbulenceIO {
   const double* x;         // [17][B] state at t
   const double* rotation;  // [9][B] its rotation
   const double* gust;      // [B] MeanWind::gust_speed(t)
   const double* profile;   // [B] MeanWind::profile_factor at the state's altitude
-  const double* altitude;  // [4][B] turbulence::AltitudeScales Lw, Luv, sigma_w, sigma_uv
+  double* altitude;        // [5][B] in/out: the memo, turbulence::AltitudeScales h_ft, Lw, Luv,
+                           // sigma_w, sigma_uv, worked out afresh where h_ft moved
   const double* normals;   // [4][B] the step's draws (turbulence::draw_normals)
   double* state;           // [4][B] turbulence::State u, v, w1, w2: in at t, out at t + dt
   double* turbulence;      // [3][B] out: turbulence::inertial, the wind held over the step
@@ -76,8 +80,6 @@ using TurbulenceFn = void (*)(const Consts&, const TurbulenceIO&);
 // MeanWind::profile_factor of B altitudes y [B] into out [B], each lane with its own y0 and p
 // (the kernel's own first-stage profile, for the turbulence and StepIO::profile).
 using ProfileFn = void (*)(const Consts&, const double* y, double* out);
-// model::pow of B lanes, x [B] to the powers p [B] into out [B] (the Dryden scales' powers).
-using PowFn = void (*)(const double* x, const double* p, double* out);
 // turbulence::moment_integrals of B lanes x [B] into i0, i1, i2 [B], right in every lane with
 // x < turbulence::kSeriesBelow (the series); the others are the caller's to work out. The
 // filter's series, on its own for its test.
@@ -86,7 +88,6 @@ using MomentsFn = void (*)(const double* x, double* i0, double* i1, double* i2);
 struct Kernel {
   StepFn step = nullptr;
   ProfileFn profile = nullptr;
-  PowFn pow = nullptr;
   MomentsFn moments = nullptr;
   TurbulenceFn turbulence = nullptr;
 };

@@ -29,6 +29,7 @@
 
 #include "kernel.hpp"
 #include "quadmc/model/atan2.hpp"
+#include "quadmc/model/dryden_altitude.hpp"
 #include "quadmc/model/dryden_series.hpp"
 #include "quadmc/model/exp.hpp"
 #include "quadmc/model/pow.hpp"
@@ -485,11 +486,6 @@ void profile(const Consts& k, const double* y, double* out) {
   store(out, profile_factor(yl, y0, p));
 }
 
-template <int B>
-void powers(const double* x, const double* p, double* out) {
-  model::pow_lanes<B>(x, p, out);
-}
-
 // turbulence::moment_integrals' series for B lanes of x [B]: every lane performs the scalar
 // loop's operations, in its order, until its own stop (later iterations leave it unchanged).
 // Lanes with x >= kSeriesBelow (or NaN) take the closed forms there: the caller redoes them.
@@ -525,7 +521,8 @@ void moments(const double* xp, double* i0p, double* i1p, double* i2p) {
 // bits.
 template <int B>
 void turbulence(const Consts& k, const TurbulenceIO& io) {
-  L<B> R[3][3], V[3], gust, profile, dir[3], min_airspeed, alt[4], n[4], st[4];
+  namespace tb = model::turbulence;
+  L<B> R[3][3], V[3], gust, profile, dir[3], min_airspeed, alt[5], n[4], st[4];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) load(io.rotation + (3 * i + j) * B, R[i][j]);
   for (int i = 0; i < 3; ++i) load(io.x + (3 + i) * B, V[i]);
@@ -534,11 +531,37 @@ void turbulence(const Consts& k, const TurbulenceIO& io) {
   for (int i = 0; i < 3; ++i) load(k.direction[i], dir[i]);
   load(k.min_airspeed, min_airspeed);
   for (int i = 0; i < 4; ++i) {
-    load(io.altitude + i * B, alt[i]);
     load(io.normals + i * B, n[i]);
     load(io.state + i * B, st[i]);
   }
-  const L<B>&Lw = alt[0], &Luv = alt[1], &sigma_w = alt[2], &sigma_uv = alt[3];
+  // scales()' memo: the altitude in feet (altitude_ft: std::max, then std::clamp), and where it
+  // moved the altitude scales afresh (altitude_scales: the base's two powers by model::pow at this
+  // width, then altitude_scales_of); elsewhere the memo's.
+  for (int i = 0; i < 5; ++i) load(io.altitude + i * B, alt[i]);
+  {
+    L<B> y, min_altitude, sigma_w0;
+    load(io.x + 1 * B, y);  // idx::position + 1
+    load(k.min_altitude, min_altitude);
+    load(k.sigma_w, sigma_w0);
+    const L<B> h =
+        clamp0(sel(lt(y, min_altitude), min_altitude, y) / tb::kFoot, bc<B>(tb::kMaxAltitudeFt));
+    double base[B], exponent[2][B], power[2][B];
+    store(base, tb::kAltitudeBase[0] + tb::kAltitudeBase[1] * h);
+    for (int e = 0; e < 2; ++e) {
+      for (int i = 0; i < B; ++i) exponent[e][i] = tb::kAltitudeExponents[e];
+      model::pow_lanes<B>(base, exponent[e], power[e]);
+    }
+    L<B> p0, p1;
+    load(power[0], p0);
+    load(power[1], p1);
+    const L<B> fresh[5] = {h, h * tb::kFoot, h / p0 * tb::kFoot, sigma_w0, sigma_w0 / p1};
+    const M<B> kept = eq(alt[0], h);
+    for (int i = 0; i < 5; ++i) {
+      alt[i] = sel(kept, alt[i], fresh[i]);
+      store(io.altitude + i * B, alt[i]);
+    }
+  }
+  const L<B>&Lw = alt[1], &Luv = alt[2], &sigma_w = alt[3], &sigma_uv = alt[4];
   // The airspeed: |R v - mean wind|, Eigen's R * v and norm (the header of this file).
   const L<B> gp = gust * profile;
   const L<B> rel[3] = {((R[0][0] * V[0] + R[0][1] * V[1]) + R[0][2] * V[2]) - gp * dir[0],
@@ -601,13 +624,13 @@ void turbulence(const Consts& k, const TurbulenceIO& io) {
 Kernel kernel(int lanes) {
   switch (lanes) {
     case 1:
-      return {&step<1>, &profile<1>, &powers<1>, &moments<1>, &turbulence<1>};
+      return {&step<1>, &profile<1>, &moments<1>, &turbulence<1>};
     case 2:
-      return {&step<2>, &profile<2>, &powers<2>, &moments<2>, &turbulence<2>};
+      return {&step<2>, &profile<2>, &moments<2>, &turbulence<2>};
     case 4:
-      return {&step<4>, &profile<4>, &powers<4>, &moments<4>, &turbulence<4>};
+      return {&step<4>, &profile<4>, &moments<4>, &turbulence<4>};
     case 8:
-      return {&step<8>, &profile<8>, &powers<8>, &moments<8>, &turbulence<8>};
+      return {&step<8>, &profile<8>, &moments<8>, &turbulence<8>};
     default:
       return {};
   }

@@ -7,8 +7,8 @@
 // also the Euler angles and the motors' outputs at the new state against euler_from_rotation and
 // model::motor_outputs, the quick divergence pass against check_divergence, the kernel's wind
 // profile (Kernel::profile) against MeanWind::profile_factor, and its Dryden filter
-// (Kernel::turbulence), powers (Kernel::pow) and series (Kernel::moments) against the scalar
-// filter's own.
+// (Kernel::turbulence) with its memo of the altitude scales, and series (Kernel::moments), against
+// the scalar filter's own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,7 +71,6 @@ void for_each_kernel(F&& f) {
       const Kernel kern = kernel(level, B);
       ASSERT_NE(kern.step, nullptr);
       ASSERT_NE(kern.profile, nullptr);
-      ASSERT_NE(kern.pow, nullptr);
       ASSERT_NE(kern.moments, nullptr);
       ASSERT_NE(kern.turbulence, nullptr);
       f(level, B, kern);
@@ -259,40 +258,59 @@ TEST(LockstepKernel, LanesOfDifferentConfigurationsEachEqualTheirOwnModelStep) {
   check(cfgs, "five configurations, ideal motors");
 }
 
-// The batch works out the Dryden scales from the kernel's powers of turbulence::altitude_base:
-// every lane must give turbulence::altitude_scales' bits, on every level and width, at altitudes
-// below the floor, inside the model's range and above its 1000 ft cap.
-TEST(LockstepKernel, PowersGiveTheDrydenScalesOfTheScalarPath) {
-  Turbulence turb;
-  turb.enabled = true;
-  turb.w20 = 7.5;
+// The kernel keeps each lane's memo of the Dryden altitude scales, as turbulence::scales(p, y, V,
+// memo) does: a lane whose altitude in feet moved gets turbulence::altitude_scales' bits (its two
+// powers by model::pow at the kernel's width), one whose altitude in feet is the memo's keeps the
+// memo as it is (here deliberately wrong scales, so that keeping shows). Altitudes below the floor
+// (h_ft stays at min_altitude's), inside the model's range and above its 1000 ft cap; every level
+// and width.
+TEST(LockstepKernel, TheAltitudeMemoGivesTheDrydenScalesOfTheScalarPath) {
+  namespace tb = model::turbulence;
+  FlightConfig cfg;
+  cfg.wind.turbulence.enabled = true;
+  cfg.wind.turbulence.w20 = 7.5;
+  const Turbulence& turb = cfg.wind.turbulence;
+  const model::Plant plant(cfg);
+  const Consts k = consts_of(cfg, plant);
   std::mt19937_64 g(11);
   std::uniform_real_distribution<double> altitude(-5.0, 400.0);
+  int kept = 0, fresh = 0;
   for_each_kernel([&](Simd level, int B, const Kernel& kern) {
     for (int round = 0; round < 200; ++round) {
-      double y[8], h_ft[8], base[8], power[2][8], exponent[2][8];
+      alignas(64) double x[idx::size * 8] = {}, rot[9 * 8] = {}, gust[8] = {}, prof[8] = {},
+                                       alt[5 * 8], normals[4 * 8] = {}, state[4 * 8] = {},
+                                       turb_out[3 * 8];
+      double y[8];
+      bool keep[8];
       for (int l = 0; l < B; ++l) {
         y[l] = altitude(g);
-        h_ft[l] = model::turbulence::altitude_ft(turb, y[l]);
-        base[l] = model::turbulence::altitude_base(h_ft[l]);
-        for (int e = 0; e < 2; ++e) exponent[e][l] = model::turbulence::kAltitudeExponents[e];
+        keep[l] = (round + l) % 3 == 0;
+        x[(idx::position + 1) * B + l] = y[l];
+        x[idx::attitude * B + l] = 1.0;
+        rot[0 * B + l] = rot[4 * B + l] = rot[8 * B + l] = 1.0;
+        // The memo: this altitude's h_ft with bogus scales, or another altitude's (or none).
+        const double h = tb::altitude_ft(turb, y[l]);
+        const double memo[5] = {keep[l] ? h : (round % 2 == 0 ? -1.0 : h + 0.5), 1.0, 2.0, 3.0,
+                                4.0};
+        for (int i = 0; i < 5; ++i) alt[i * B + l] = memo[i];
       }
-      for (int e = 0; e < 2; ++e) kern.pow(base, exponent[e], power[e]);
+      kern.turbulence(k, {x, rot, gust, prof, alt, normals, state, turb_out, 1e-3});
       for (int l = 0; l < B; ++l) {
-        const double pw[2] = {power[0][l], power[1][l]};
-        const auto got = model::turbulence::altitude_scales_of(turb, h_ft[l], pw);
-        const auto want = model::turbulence::altitude_scales(turb, y[l]);
+        const tb::AltitudeScales want = tb::altitude_scales(turb, y[l]);
+        const double w[5] = {want.h_ft, want.Lw, want.Luv, want.sigma_w, want.sigma_uv};
+        const double bogus[5] = {want.h_ft, 1.0, 2.0, 3.0, 4.0};
         const std::string where = std::string(simd_name(level)) + " x" + std::to_string(B) +
                                   ", y " + std::to_string(y[l]);
-        ASSERT_TRUE(same(got.h_ft, want.h_ft)) << where;
-        ASSERT_TRUE(same(got.Lw, want.Lw)) << where;
-        ASSERT_TRUE(same(got.Luv, want.Luv)) << where << ": " << got.Luv << " vs " << want.Luv;
-        ASSERT_TRUE(same(got.sigma_w, want.sigma_w)) << where;
-        ASSERT_TRUE(same(got.sigma_uv, want.sigma_uv))
-            << where << ": " << got.sigma_uv << " vs " << want.sigma_uv;
+        for (int i = 0; i < 5; ++i)
+          ASSERT_TRUE(same(alt[i * B + l], keep[l] ? bogus[i] : w[i]))
+              << where << (keep[l] ? ", kept" : ", fresh") << ", value " << i << ": "
+              << alt[i * B + l];
+        (keep[l] ? kept : fresh) += 1;
       }
     }
   });
+  EXPECT_GT(kept, 0);
+  EXPECT_GT(fresh, 0);
 }
 
 // The vertical filter's series at the kernel's width: lanes whose sums stop after different
@@ -348,7 +366,7 @@ TEST(LockstepKernel, TurbulenceEqualsTheScalarFilterLaneByLane) {
     for (int round = 0; round < 300; ++round) {
       const double dt = std::pow(10.0, -4.0 + 4.0 * (u(g) + 1.0) / 2.0);
       const double t = 5.0 * (u(g) + 1.0);
-      alignas(64) double x[idx::size * 8] = {}, rot[9 * 8], gust[8], prof[8], alt[4 * 8],
+      alignas(64) double x[idx::size * 8] = {}, rot[9 * 8], gust[8], prof[8], alt[5 * 8],
                                        normals[4 * 8], state[4 * 8], turb[3 * 8];
       tb::State want_state[8];
       Eigen::Vector3d want_turb[8];
@@ -368,13 +386,16 @@ TEST(LockstepKernel, TurbulenceEqualsTheScalarFilterLaneByLane) {
         gust[l] = plant.wind.gust_speed(t);
         prof[l] = plant.wind.profile_factor(y);
         const tb::AltitudeScales a = tb::altitude_scales(cfgs[c].wind.turbulence, y);
-        const double av[4] = {a.Lw, a.Luv, a.sigma_w, a.sigma_uv};
+        // The memo: this altitude's scales in some lanes, none yet (h_ft -1) in the others.
+        const double av[5] = {(round + l) % 2 == 0 ? a.h_ft : -1.0, a.Lw, a.Luv, a.sigma_w,
+                              a.sigma_uv};
+        alt[4 * B + l] = av[4];
         tb::State s{0.7 * normal(g), 0.7 * normal(g), 0.5 * normal(g), 0.7 * normal(g)};
         const double sv[4] = {s.u, s.v, s.w1, s.w2};
         double nl[tb::kNormalsPerStep];
         for (int i = 0; i < 4; ++i) {
           nl[i] = normal(g);
-          alt[i * B + l] = av[i];
+          alt[i * B + l] = av[i];  // [4] above
           normals[i * B + l] = nl[i];
           state[i * B + l] = sv[i];
         }
