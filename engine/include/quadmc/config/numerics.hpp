@@ -30,9 +30,9 @@ namespace quadmc {
 //    small integers (1/n from a table, dryden_series.hpp). Every flight moves in the last bits.
 // 6: session 13: the Dryden filter's exp and expm1 (turbulence::step, and the closed form of
 //    its noise moments) are model::exp and model::expm1 (quadmc/model/exp.hpp: exp from
-//    model::pow's table-driven e^y, within 1 ulp; expm1 by its series to x^19 / 19! for
+//    model::pow's table-driven e^y, within 1.05 ulp; expm1 by its series to x^19 / 19! for
 //    |x| <= 1, within 2.1 ulp) instead of glibc's, so the lockstep kernel computes them at its
-//    width (they were called lane by lane, 7 % of a turbulent study). Flights with turbulence
+//    width (they were called lane by lane, 5-8 % of a turbulent study). Flights with turbulence
 //    move in the last bits; flights without it are unchanged bit for bit.
 inline constexpr int kNumericsVersion = 6;
 

@@ -33,22 +33,13 @@ namespace atan2_detail {
 using pow_detail::bits_of;
 using pow_detail::double_of;
 using pow_detail::fast_two_sum;
+using pow_detail::mask_of;
 using pow_detail::Pair;
+using pow_detail::pick;
 using pow_detail::two_sum;
 
 constexpr std::uint64_t kSign = 0x8000000000000000ULL;
 constexpr double kShift = 0x1.8p52;  // t 64 + kShift holds round(64 t) in its low mantissa bits
-
-// c ? a : b by bit masks: both sides always computed. GCC will not if-convert a ?: whose sides
-// do floating-point work (it could trap, -ftrapping-math), and a loop with branches does not
-// vectorise.
-[[gnu::always_inline]] inline std::uint64_t mask_of(bool c) {
-  return std::uint64_t{0} - static_cast<std::uint64_t>(c);
-}
-[[gnu::always_inline]] inline double pick(bool c, double a, double b) {
-  const std::uint64_t m = mask_of(c);
-  return double_of((bits_of(a) & m) | (bits_of(b) & ~m));
-}
 
 // a - b for a double-double b below a: the head of (hi + lo) - (b.hi + b.lo).
 [[gnu::always_inline]] inline Pair minus(double hi, double lo, Pair b) {

@@ -3,7 +3,7 @@
 // (turbulence.cpp's step: e^(-dt / tau) and sqrt(-(e^(-2 dt / tau) - 1)), three per step and run).
 // One function for every path, as model::pow (pow.hpp): the scalar flight and each lane of the
 // lockstep kernel at every vector width compute the same IEEE operations in the same order (no
-// FMA), so they give the same bits; glibc's exp and expm1, called lane by lane, were 7 % of a
+// FMA), so they give the same bits; glibc's exp and expm1, called lane by lane, were 5-8 % of a
 // turbulent study (perf, session 13).
 //
 // Accuracy (tests/engine/model/exp_test.cpp): exp within kExpUlps of the correctly rounded value
@@ -74,12 +74,6 @@ constexpr double kSeriesLimit = 1.0;  // expm1 by its series for |x| up to here
   return x + (x * x) * p;
 }
 
-// c ? a : b by bit masks (both sides computed: no branch, so the lanes vectorise).
-[[gnu::always_inline]] inline double pick(bool c, double a, double b) {
-  const std::uint64_t m = std::uint64_t{0} - static_cast<std::uint64_t>(c);
-  return pow_detail::double_of((pow_detail::bits_of(a) & m) | (pow_detail::bits_of(b) & ~m));
-}
-
 // Whether x is off the fast path: |x| past pow.hpp's limit, an infinity or NaN.
 [[gnu::always_inline]] inline bool special(double x) {
   return !(std::fabs(x) <= pow_detail::kNearLimit);
@@ -103,8 +97,8 @@ template <int B>
   for (int i = 0; i < B; ++i) {
     const double near = exp_detail::expm1_series(x[i]);
     const double far = pow_detail::exp_near({x[i], 0.0}) - 1.0;
-    const double r_i = exp_detail::pick(std::fabs(x[i]) <= exp_detail::kSeriesLimit, near, far);
-    r[i] = exp_detail::pick(x[i] == 0.0, x[i], r_i);  // -0 stays -0 (the series gives +0)
+    const double r_i = pow_detail::pick(std::fabs(x[i]) <= exp_detail::kSeriesLimit, near, far);
+    r[i] = pow_detail::pick(x[i] == 0.0, x[i], r_i);  // -0 stays -0 (the series gives +0)
   }
   for (int i = 0; i < B; ++i)
     if (exp_detail::special(x[i])) [[unlikely]]

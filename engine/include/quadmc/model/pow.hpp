@@ -45,6 +45,17 @@ using std::uint64_t;
   return x;
 }
 
+// c ? a : b by bit masks: both sides always computed. GCC will not if-convert a ?: whose sides
+// do floating-point work (it could trap, -ftrapping-math), and a loop with branches does not
+// vectorise.
+[[gnu::always_inline]] inline uint64_t mask_of(bool c) {
+  return uint64_t{0} - static_cast<uint64_t>(c);
+}
+[[gnu::always_inline]] inline double pick(bool c, double a, double b) {
+  const uint64_t m = mask_of(c);
+  return double_of((bits_of(a) & m) | (bits_of(b) & ~m));
+}
+
 constexpr uint64_t kExponentMask = 0xfff0000000000000ULL;
 constexpr double kShift = 0x1.8p52;  // t = y + kShift holds round(y) in its low mantissa bits
 constexpr double kTwo52Plus2048 = 0x1p52 + 2048.0;
