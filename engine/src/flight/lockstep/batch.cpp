@@ -64,8 +64,9 @@ void Batch::fly() {
     const model::turbulence::State& ts0 = plan(l).ts0;
     const double s0[4] = {ts0.u, ts0.v, ts0.w1, ts0.w2};
     for (int i = 0; i < 4; ++i) tstate_[i * B_ + l] = s0[i];
-    // Finite scales for a lane that never flies (the kernel works out every lane).
-    if (turbulent) set_altitude(l, model::turbulence::altitude_scales(cfg(l).wind.turbulence, 0.0));
+    // No altitude scales yet, as the scalar loop starts: the kernel works every lane's out (a
+    // lane that never flies too) at the first step.
+    if (turbulent) set_altitude(l, model::turbulence::AltitudeScales{});
     alive_[l] = l < n_;
     if (l >= n_) continue;
     ++mem(l).live;
