@@ -7,33 +7,33 @@
 
 namespace quadmc {
 
-// 1: the engine of sessions 1-2 (raw-difference PDD2, scalar flight loop).
-// 2: session 3: filtered-derivative PDD2 by default (controller.derivative, docs/controller.md);
+// What each version changed (CHANGELOG.md: what moved, and which older files rerun how):
+// 1: the raw-difference PDD2 controller, glibc's transcendental functions.
+// 2: the filtered-derivative PDD2 by default (controller.derivative, docs/controller.md);
 //    "raw" flights are unchanged bit for bit; new metrics command_chatter and
 //    saturated_update_fraction.
-// 3: session 4: metric windows (FlightConfig::metrics, docs/metrics.md "Windows"):
-//    rms_velocity_error from 2 s after maneuver_start, the hover metrics from 3 s (after
-//    take-off), new metric rms_position_error_hover; flights unchanged bit for bit, and every
-//    other metric too (window_start 0). A stored study without metric windows reruns with all
-//    windows 0, the version-2 definitions.
-// 4: session 7: x^p of the wind profile (eq 19) and of the Dryden scales is model::pow
+// 3: metric windows (FlightConfig::metrics, docs/metrics.md "Windows"): rms_velocity_error
+//    from 2 s after maneuver_start, the hover metrics from 3 s (after take-off), new metric
+//    rms_position_error_hover; flights unchanged bit for bit, and every other metric too
+//    (window_start 0). A stored study without metric windows reruns with all windows 0, the
+//    version-2 definitions.
+// 4: x^p of the wind profile (eq 19) and of the Dryden scales is model::pow
 //    (quadmc/model/pow.hpp: table-driven exp(p log x), within 1.1 ulp of the correctly rounded
 //    value, the same bits in every lane of every vector width) instead of glibc's pow (within
 //    0.52 ulp); every flight with wind or turbulence moves in the last bits.
-// 5: session 11: the Euler angles (euler_from_rotation: the controller's measurement, the
-//    observers' sample, the recorded trajectory) use model::atan2 (quadmc/model/atan2.hpp:
-//    table-driven, within 0.55 ulp of the correctly rounded atan2, the pitch's asin as an atan2
-//    within 1.3 ulp) instead of glibc's atan2 and asin, so the lockstep kernel computes them at
-//    its width with the same bits; and the model's divisions by a configuration constant (mass,
+// 5: the Euler angles (euler_from_rotation: the controller's measurement, the observers'
+//    sample, the recorded trajectory) use model::atan2 (quadmc/model/atan2.hpp: table-driven,
+//    within 0.55 ulp of the correctly rounded atan2, the pitch's asin as an atan2 within
+//    1.3 ulp) instead of glibc's atan2 and asin, so the lockstep kernel computes them at its
+//    width with the same bits; and the model's divisions by a configuration constant (mass,
 //    inertias, the motor's resistance, torque constant and speed-loop denominator), by |q| and
 //    by |v_w| are products with the reciprocal, and so are the Dryden series' divisions by
 //    small integers (1/n from a table, dryden_series.hpp). Every flight moves in the last bits.
-// 6: session 13: the Dryden filter's exp and expm1 (turbulence::step, and the closed form of
-//    its noise moments) are model::exp and model::expm1 (quadmc/model/exp.hpp: exp from
-//    model::pow's table-driven e^y, within 1.05 ulp; expm1 by its series to x^19 / 19! for
-//    |x| <= 1, within 2.1 ulp) instead of glibc's, so the lockstep kernel computes them at its
-//    width (they were called lane by lane, 5-8 % of a turbulent study). Flights with turbulence
-//    move in the last bits; flights without it are unchanged bit for bit.
+// 6: the Dryden filter's exp and expm1 (turbulence::step, and the closed form of its noise
+//    moments) are model::exp and model::expm1 (quadmc/model/exp.hpp: exp from model::pow's
+//    table-driven e^y, within 1.05 ulp; expm1 by its series to x^19 / 19! for |x| <= 1, within
+//    2.1 ulp) instead of glibc's, so the lockstep kernel computes them at its width. Flights
+//    with turbulence move in the last bits; flights without it are unchanged bit for bit.
 inline constexpr int kNumericsVersion = 6;
 
 }  // namespace quadmc
