@@ -44,8 +44,8 @@ struct Motor {
   double torque_constant = 0.9 * 5.6 * 6.3e-3;  // N m/A at the rotor (k_M, 90 % gear efficiency)
   double voltage_max = 12.0;                    // V (ours), voltage saturates to [0, voltage_max]
   // Per-motor speed loop of the "Rotors" block (Fig. 6): U = U_ff(w_d) + kp e + kd e_dot.
-  // kp = 0.5 (was 1.0): speed-loop pole ~ -390 1/s at hover (2.6 ms, 4x the 100 Hz control
-  // period) so |lambda dt| = 0.39 at dt = 1 ms (RK4 local error ~1e-4 of the transient; 1.0 gave
+  // kp = 0.5: speed-loop pole ~ -390 1/s at hover (2.6 ms, 4x the 100 Hz control period) so
+  // |lambda dt| = 0.39 at dt = 1 ms (RK4 local error ~1e-4 of the transient; kp = 1.0 would give
   // 0.75) and the quasi-steady current error lambda L/R stays ~1 % (docs/model.md).
   double speed_kp = 0.5;          // V s/rad (ours)
   double speed_kd = 0.0;          // V s^2/rad (ours)
