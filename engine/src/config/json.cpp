@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "fields.hpp"
+#include "quadmc/config/presets.hpp"
 
 namespace quadmc::config {
 
@@ -155,6 +156,39 @@ void read(Context& c, const json& j, const std::string& ptr, T& x) {
   }
 }
 
+// `vehicle.preset` fills the vehicle and motor sections and the controller's rotor-speed limits,
+// `motor.preset` then the motor section (presets.hpp); both keys are removed from `j`, so the
+// fields given beside them, read next, override the preset's values.
+void apply_presets(Context& c, json& j, const std::string& prefix, FlightConfig& cfg) {
+  for (const char* section : {"vehicle", "motor"}) {
+    const auto s = j.find(section);
+    if (s == j.end() || !s->is_object()) continue;
+    const auto it = s->find("preset");
+    if (it == s->end()) continue;
+    const std::string ptr = prefix + "/" + section + "/preset";
+    const VehiclePreset* p = it->is_string() ? find_preset(it->get<std::string>()) : nullptr;
+    if (p == nullptr) {
+      c.expected(ptr, *it, "one of the presets " + preset_names() + " (docs/vehicles.md)");
+    } else if (std::string_view(section) == "vehicle") {
+      cfg.vehicle = p->vehicle;
+      cfg.motor = p->motor;
+      cfg.controller.max_rotor_speed = p->max_rotor_speed;
+      cfg.controller.max_differential = p->max_differential;
+    } else {
+      cfg.motor = p->motor;
+    }
+    s->erase(it);
+  }
+}
+
+bool has_preset(const json& j) {
+  if (!j.is_object()) return false;
+  for (const char* section : {"vehicle", "motor"})
+    if (auto s = j.find(section); s != j.end() && s->is_object() && s->contains("preset"))
+      return true;
+  return false;
+}
+
 }  // namespace
 
 json to_json(const FlightConfig& cfg) {
@@ -168,7 +202,13 @@ FlightConfig read_flight_config(const json& j, std::vector<Issue>& issues,
                                 const std::string& prefix, const FlightConfig& base) {
   Context c{issues};
   FlightConfig cfg = base;
-  read(c, j, prefix, cfg);
+  if (!has_preset(j)) {
+    read(c, j, prefix, cfg);
+    return cfg;
+  }
+  json rest = j;
+  apply_presets(c, rest, prefix, cfg);
+  read(c, rest, prefix, cfg);
   return cfg;
 }
 

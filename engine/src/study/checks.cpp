@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <limits>
+#include <utility>
 
 #include "quadmc/control/gains.hpp"
 #include "quadmc/model/motor.hpp"
@@ -25,6 +28,44 @@ double max_rotor_speed(const FlightConfig& cfg) {
   return w;
 }
 
+double slowest_motor_pole(const FlightConfig& cfg, const control::Gains& g) {
+  const auto h = control::linearise_hover(cfg.vehicle);
+  double a_min = 0.0;
+  for (const auto& [k, K] : {std::pair{h.k_x, g.velocity_x}, std::pair{h.k_z, g.velocity_z}}) {
+    const double c0 = k * K.kp, c1 = k * K.kd, c2 = k * K.kdd;
+    if (!(c2 > 0.0 && c2 * c1 > c0)) return std::numeric_limits<double>::infinity();
+    a_min = std::max({a_min, c1 / c2, c1 * c1 / (c2 * c1 - c0)});
+  }
+  return a_min;
+}
+
+namespace {
+
+// The horizontal loops against the bldc speed loop's lag (checks.hpp: slowest_motor_pole).
+void check_motor_lag(const FlightConfig& cfg, const control::Gains& g,
+                     std::vector<config::Issue>& errors, std::vector<config::Issue>& warnings,
+                     const std::string& prefix) {
+  if (cfg.motor.model != MotorModel::bldc) return;
+  const double a = -model::speed_loop_pole(cfg.motor, cfg.vehicle, hover_rotor_speed(cfg));
+  const double a_min = slowest_motor_pole(cfg, g);
+  const std::string what = "the motors' speed loop has its pole at -" + json(a).dump() +
+                           " 1/s at hover (time constant " + json(1.0 / a).dump() +
+                           " s), and the horizontal velocity loops with that lag ";
+  if (!(a > a_min))
+    errors.push_back({prefix + "/motor/speed_kp",
+                      what + "are unstable unless it is faster than -" + json(a_min).dump() +
+                          " 1/s (Hurwitz); expected faster motors (speed_kp, speed_kd) or "
+                          "slower controller.horizontal_poles"});
+  else if (a < kMotorLagMargin * a_min)
+    warnings.push_back({prefix + "/motor/speed_kp",
+                        what + "are stable only for a pole faster than -" + json(a_min).dump() +
+                            " 1/s, less than " + json(kMotorLagMargin).dump() +
+                            " times slower: expect overshoot, or slow the "
+                            "controller.horizontal_poles"});
+}
+
+}  // namespace
+
 void check_flyable(const FlightConfig& cfg, std::vector<config::Issue>& errors,
                    std::vector<config::Issue>& warnings, const std::string& prefix) {
   const double wh = hover_rotor_speed(cfg), wmax = max_rotor_speed(cfg);
@@ -44,13 +85,17 @@ void check_flyable(const FlightConfig& cfg, std::vector<config::Issue>& errors,
                   "higher max_rotor_speed"});
     return;  // the gains would be placed around an impossible hover
   } else if (share > kHoverThrustWarning) {
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.2f", 1.0 / share);
     warnings.push_back({ptr, "hover takes " + std::to_string(int(std::lround(100 * share))) +
-                                 " % of the maximum thrust (rotors at most " + json(wmax).dump() +
-                                 " rad/s, " + limit +
+                                 " % of the maximum thrust (thrust-to-weight " + ratio +
+                                 ", expected at least " + json(kMinThrustToWeight).dump() +
+                                 "; rotors at most " + json(wmax).dump() + " rad/s, " + limit +
                                  "): manoeuvres and gusts will saturate the motors"});
   }
   try {
-    (void)control::resolve_gains(cfg.controller, cfg.vehicle);
+    const auto gains = control::resolve_gains(cfg.controller, cfg.vehicle);
+    check_motor_lag(cfg, gains, errors, warnings, prefix);
   } catch (const std::exception& e) {
     errors.push_back({prefix + "/controller", std::string("gains cannot be placed: ") + e.what()});
   }

@@ -76,7 +76,15 @@ void read_parameter(Ctx& c, const json& j, const std::string& p, const json& bas
     s.pointer = pit->get<std::string>();
     try {
       const json::json_pointer jp(s.pointer);
-      if (!base_json.contains(jp)) {
+      if (s.pointer == "/vehicle/preset" || s.pointer == "/motor/preset") {
+        // A preset fills several sections (vehicle, motor, controller limits), but a parameter
+        // patches one value of the expanded base (docs/vehicles.md, "Presets in studies").
+        c.add(p + "/pointer", "found \"" + s.pointer +
+                                  "\", expected a config value: a preset cannot be varied by a "
+                                  "parameter (vary the fields it sets, or write one study per "
+                                  "preset, docs/vehicles.md)");
+        ok = false;
+      } else if (!base_json.contains(jp)) {
         c.add(p + "/pointer", "found \"" + s.pointer +
                                   "\", expected a pointer to an existing config value (did you "
                                   "mean \"" +

@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "quadmc/config/presets.hpp"
 #include "quadmc/model/motor.hpp"
 #include "quadmc/study/study.hpp"
 
@@ -168,6 +170,82 @@ TEST(InertParameters, ParametersThatCannotChangeAnyFlightAreNamed) {
       {{"name", "w"}, {"parameters", p2}, {"factors", {{"one_at_a_time", {"wind", "drag"}}}}});
   EXPECT_FALSE(mentions(w.warnings, "/parameters/0/pointer")) << format_issues(w.warnings);
   EXPECT_FALSE(mentions(w.warnings, "/parameters/3/pointer"));
+}
+
+// Every preset hovers with a thrust-to-weight of at least 1.5 at its motors' top speed, its gains
+// can be placed, and its motors are fast enough for the horizontal loops: no error, and no warning
+// but the Crazyflie's: RotorPy's inertia is 1 % outside what a rigid body can have.
+TEST(Flyable, EveryPresetHoversWithMarginAndItsControllerCanFlyIt) {
+  for (const auto& p : config::vehicle_presets()) {
+    SCOPED_TRACE(p.name);
+    const auto cfg = config::from_json(json{{"vehicle", {{"preset", p.name}}}});
+    std::vector<Issue> errors, warnings;
+    check_flyable(cfg, errors, warnings, "/base");
+    EXPECT_TRUE(errors.empty()) << format_issues(errors);
+    if (std::string(p.name) == "crazyflie") {
+      ASSERT_EQ(warnings.size(), 1u) << format_issues(warnings);
+      EXPECT_EQ(warnings[0].pointer, "/base/vehicle/inertia/Iyy");
+    } else {
+      EXPECT_TRUE(warnings.empty()) << format_issues(warnings);
+    }
+    const double ratio = std::pow(max_rotor_speed(cfg) / hover_rotor_speed(cfg), 2);
+    EXPECT_GE(ratio, kMinThrustToWeight);
+  }
+}
+
+// The largest real part of the roots of s^4 + a s^3 + a c2 s^2 + a c1 s + a c0 (companion
+// matrix eigenvalues): an independent check of the Hurwitz bound.
+double largest_real_part(double a, double c2, double c1, double c0) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m(0, 0) = -a;
+  m(0, 1) = -a * c2;
+  m(0, 2) = -a * c1;
+  m(0, 3) = -a * c0;
+  m(1, 0) = m(2, 1) = m(3, 2) = 1.0;
+  return Eigen::EigenSolver<Eigen::Matrix4d>(m).eigenvalues().real().maxCoeff();
+}
+
+// Poles -3, -4, -5: c = (60, 47, 12), bound max(47/12, 47^2/(12*47 - 60)) = 2209/504 = 4.383 1/s.
+// The loop's roots cross into the right half-plane there.
+TEST(Flyable, TheMotorLagBoundIsWhereTheHorizontalLoopLosesStability) {
+  const FlightConfig cfg;
+  const auto g = control::resolve_gains(cfg.controller, cfg.vehicle);
+  const double a_min = slowest_motor_pole(cfg, g);
+  EXPECT_NEAR(a_min, 2209.0 / 504.0, 1e-9);
+  EXPECT_LT(largest_real_part(a_min * 1.01, 12, 47, 60), 0.0);
+  EXPECT_GT(largest_real_part(a_min * 0.99, 12, 47, 60), 0.0);
+}
+
+// A motor slowed to a 0.5 s time constant (pole -2 1/s; speed_kd acts as extra inertia) cannot
+// carry the horizontal loops: an error at the speed loop; at 1.5 times the bound, a warning.
+TEST(Flyable, MotorsTooSlowForTheControllerAreAnErrorAndNearlyTooSlowAWarning) {
+  FlightConfig cfg;
+  const auto g = control::resolve_gains(cfg.controller, cfg.vehicle);
+  const double a_min = slowest_motor_pole(cfg, g);
+  const double wh = hover_rotor_speed(cfg);
+  const double kr = cfg.motor.torque_constant / cfg.motor.resistance;
+  const auto kd_for = [&](double a) {  // speed_kd that puts the hover pole at -a
+    return ((kr * (cfg.motor.back_emf + cfg.motor.speed_kp) +
+             2 * cfg.vehicle.drag_torque_coeff * wh) /
+                a -
+            cfg.vehicle.rotor_inertia) /
+           kr;
+  };
+  std::vector<Issue> errors, warnings;
+  cfg.motor.speed_kd = kd_for(2.0);
+  ASSERT_NEAR(model::speed_loop_pole(cfg.motor, cfg.vehicle, wh), -2.0, 1e-9);
+  check_flyable(cfg, errors, warnings, "/base");
+  EXPECT_TRUE(mentions(errors, "/base/motor/speed_kp", "unstable")) << format_issues(errors);
+  errors.clear();
+  cfg.motor.speed_kd = kd_for(1.5 * a_min);
+  check_flyable(cfg, errors, warnings, "/base");
+  EXPECT_TRUE(errors.empty()) << format_issues(errors);
+  EXPECT_TRUE(mentions(warnings, "/base/motor/speed_kp", "stable only")) << format_issues(warnings);
+  // Ideal motors have no lag to check.
+  warnings.clear();
+  cfg.motor.model = MotorModel::ideal;
+  check_flyable(cfg, errors, warnings, "/base");
+  EXPECT_FALSE(mentions(warnings, "/base/motor/speed_kp"));
 }
 
 }  // namespace

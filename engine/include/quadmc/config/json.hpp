@@ -45,6 +45,8 @@ nlohmann::json to_json(const Factors& f);
 // Read `j` over `base`. Problems are appended to `issues`, their pointers prefixed by `prefix`
 // (e.g. "/base" when the config sits in a study file). Arrays replace the base's array; elements
 // of a variable-length list (gusts, sines) start from the element struct's defaults.
+// `vehicle.preset` and `motor.preset` name a preset (presets.hpp) that fills its sections first;
+// the fields given beside it override. to_json never writes a preset: it writes the values.
 FlightConfig read_flight_config(const nlohmann::json& j, std::vector<Issue>& issues,
                                 const std::string& prefix = "", const FlightConfig& base = {});
 Factors read_factors(const nlohmann::json& j, std::vector<Issue>& issues,
