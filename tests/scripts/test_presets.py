@@ -2,7 +2,6 @@
 flies, and holds 1 m; a vehicle too heavy for its rotors is refused and a thin margin warned,
 each at its JSON pointer. Needs the engine binary (QUADMC_BIN or a build tree's bin/quadmc)."""
 
-import glob
 import json
 import os
 import subprocess
@@ -10,6 +9,8 @@ import subprocess
 import pytest
 
 from quadmc_report import io as rio
+from test_schema import engine as find_engine
+from test_schema import validator
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 DATA = os.path.join(ROOT, "tests", "data", "studies", "presets")
@@ -27,13 +28,10 @@ MAX_TILT_DEG = 2.0
 EXPECTED_WARNINGS = {"crazyflie": ["/base/vehicle/inertia/Iyy"]}
 
 def engine():
-    candidates = [os.environ.get("QUADMC_BIN", "")] + sorted(
-        glob.glob(os.path.join(ROOT, "build*", "bin", "quadmc"))
-        + glob.glob(os.path.join(ROOT, "build", "*", "bin", "quadmc")))
-    for c in candidates:
-        if c and os.access(c, os.X_OK):
-            return c
-    pytest.skip("no quadmc binary (set QUADMC_BIN)")
+    exe = find_engine()
+    if exe is None:
+        pytest.skip("no quadmc binary (set QUADMC_BIN)")
+    return exe
 
 
 def validate(path, *extra):
@@ -46,6 +44,12 @@ def test_preset_hover_study_is_valid_and_warns_only_of_its_sources_inertia(name)
     r = validate(os.path.join(DATA, f"hover-{name}.json"), "--warnings-json")
     assert r.returncode == 0, r.stderr
     assert [w["pointer"] for w in json.loads(r.stdout)] == EXPECTED_WARNINGS.get(name, [])
+
+
+@pytest.mark.parametrize("path", sorted(os.listdir(DATA)))
+def test_preset_studies_are_valid_under_the_schema(path):
+    with open(os.path.join(DATA, path)) as f:
+        assert list(validator().iter_errors(json.load(f))) == []
 
 
 @pytest.mark.parametrize("name", PRESETS)

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "quadmc/config/json.hpp"
-#include "tests/support/tolerance.hpp"
+#include "support/tolerance.hpp"
 
 namespace quadmc::config {
 namespace {

@@ -193,6 +193,22 @@ TEST(Flyable, EveryPresetHoversWithMarginAndItsControllerCanFlyIt) {
   }
 }
 
+// The matched motors (docs/vehicles.md, "Motors") reach the source's rotor speed limit at
+// voltage_max, and their speed loop has the source's time constant at hover.
+TEST(Flyable, EachPresetsMotorHasItsSourcesTopSpeedAndTimeConstant) {
+  const std::vector<std::pair<const char*, double>> tau{
+      {"crazyflie", 0.072}, {"hummingbird", 0.005}, {"px4_sih", 0.05}};
+  for (const auto& [name, t] : tau) {
+    SCOPED_TRACE(name);
+    const auto& p = *config::find_preset(name);
+    const double w = model::steady_state_speed(p.motor, p.vehicle, p.motor.voltage_max);
+    EXPECT_NEAR(w, p.max_rotor_speed, 1e-9 * p.max_rotor_speed);
+    const FlightConfig cfg = config::from_json(json{{"vehicle", {{"preset", name}}}});
+    EXPECT_NEAR(model::speed_loop_pole(p.motor, p.vehicle, hover_rotor_speed(cfg)), -1.0 / t,
+                1e-9 / t);
+  }
+}
+
 // The largest real part of the roots of s^4 + a s^3 + a c2 s^2 + a c1 s + a c0 (companion
 // matrix eigenvalues): an independent check of the Hurwitz bound.
 double largest_real_part(double a, double c2, double c1, double c0) {
