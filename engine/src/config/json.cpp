@@ -115,6 +115,9 @@ void read(Context& c, const json& j, const std::string& ptr, T& x) {
     if (!j.is_object()) return c.expected(ptr, j, "an object");
     Reader r{c, j, ptr, {}};
     fields(r, x);
+    // read_flight_config has taken a valid preset out; a misspelt one is suggested.
+    if constexpr (std::is_same_v<T, Vehicle> || std::is_same_v<T, Motor>)
+      r.known.emplace_back("preset");
     for (const auto& [key, value] : j.items()) {
       if (std::find(r.known.begin(), r.known.end(), key) != r.known.end()) continue;
       c.add(ptr + "/" + escape_pointer_token(key),

@@ -184,6 +184,12 @@ TEST(Presets, AnUnknownOrMistypedPresetIsRefusedWithTheList) {
   EXPECT_NE(issues[0].message.find(preset_names()), std::string::npos) << issues[0].message;
   EXPECT_EQ(issues[1].pointer, "/base/motor/preset");
   EXPECT_NE(issues[1].message.find("found 3"), std::string::npos) << issues[1].message;
+  // A misspelt key is suggested like any other.
+  issues.clear();
+  (void)read_flight_config(json{{"vehicle", {{"presett", "paper"}}}}, issues);
+  ASSERT_EQ(issues.size(), 1u) << format_issues(issues);
+  EXPECT_NE(issues[0].message.find("did you mean \"preset\""), std::string::npos)
+      << issues[0].message;
 }
 
 }  // namespace
