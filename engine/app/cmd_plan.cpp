@@ -36,7 +36,8 @@ void add_plan_command(CLI::App& app) {
   quadmc plan studies/wind-sweep.json              # tab-separated, one row per sample
   quadmc plan studies/sensitivity.json --csv > samples.csv
 
-Columns: sample_id, then one per parameter in the listed order. Grid and choice parameters whose
+Columns: sample_id (for the morris design then trajectory and step: sample = trajectory (k + 1) +
+step, k random parameters), then one per parameter in the listed order. Grid and choice parameters whose
 values are not all numbers show the 0-based index of the value. Warnings go to stderr.
 Reference: docs/studies.md.)");
   struct Options {
@@ -63,11 +64,15 @@ Reference: docs/studies.md.)");
     for (const auto& w : s.warnings)
       std::cerr << "warning: " << w.pointer << ": " << w.message << "\n";
     const char* sep = opt->csv ? "," : "\t";
+    const bool morris = s.sampling.design == study::DesignKind::morris;
+    const std::uint64_t points = s.random_parameters.size() + 1;  // per Morris trajectory
     std::cout << "sample_id";
+    if (morris) std::cout << sep << "trajectory" << sep << "step";
     for (const auto& p : s.parameters) std::cout << sep << (opt->csv ? csv_field(p.name) : p.name);
     std::cout << "\n";
     for (std::uint64_t k = 0; k < s.sample_count(); ++k) {
       std::cout << k;
+      if (morris) std::cout << sep << k / points << sep << k % points;
       for (double v : study::sample_values(s, k)) std::cout << sep << exact(v);
       std::cout << "\n";
     }

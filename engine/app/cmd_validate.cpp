@@ -20,6 +20,34 @@ std::string percent(double f) {
   return buf;
 }
 
+// The Morris design: r, p, delta and, with a pool, the spread won by the optimisation.
+void print_morris(const study::Study& s, std::ostream& out) {
+  const auto& m = s.sampling.morris;
+  const std::size_t k = s.random_parameters.size();
+  const std::uint64_t r = s.sampling.samples;
+  const unsigned step = study::morris_step(m.levels);
+  out << "morris: " << plural(r, "trajectory", "trajectories") << " of k + 1 = " << k + 1
+      << " points, p = " << m.levels << " levels, delta = " << step << "/" << m.levels - 1
+      << " (grid steps of " << step << " levels)\n";
+  if (m.pool <= r) {
+    out << "morris optimisation: none (no pool of candidates larger than r)\n";
+    return;
+  }
+  auto spread = [&](const std::vector<std::uint64_t>& which) {
+    std::vector<std::vector<std::uint32_t>> set;
+    for (const auto t : which) set.push_back(study::morris_trajectory(s.seed, k, m.levels, t));
+    return study::morris_spread(set, k, m.levels);
+  };
+  std::vector<std::uint64_t> first(r);
+  for (std::uint64_t t = 0; t < r; ++t) first[t] = t;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "spread %.6g (the first %llu candidates: %.6g)",
+                spread(study::morris_selection(s.seed, k, m, r)),
+                static_cast<unsigned long long>(r), spread(first));
+  out << "morris optimisation: the " << r << " most spread of " << m.pool
+      << " candidates (Campolongo et al. 2007, greedy), " << buf << "\n";
+}
+
 }  // namespace
 
 void print_plan(const study::Study& s, std::ostream& out) {
@@ -31,6 +59,7 @@ void print_plan(const study::Study& s, std::ostream& out) {
       << plural(s.grid_points(), "grid point", "grid points") << " x "
       << plural(s.design_rows(), "row", "rows") << " of the " << design
       << " design (samples = " << s.sampling.samples << ")\n";
+  if (s.sampling.design == study::DesignKind::morris) print_morris(s, out);
   out << "variants: " << s.variants.size()
       << " (reference: " << s.variants[s.reference_variant].name << ")\n";
   for (std::size_t i = 0; i < s.variants.size(); ++i)

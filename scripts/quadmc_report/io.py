@@ -129,6 +129,10 @@ class Results:
     reference_name: Optional[str] = None  # as the file states it (/runs attribute or flag)
     trajectories: Dict[int, Dict[str, Dict[str, np.ndarray]]] = field(default_factory=dict)
     trajectory_units: Dict[str, str] = field(default_factory=dict)
+    # The design's unit-cube points, one row per sample id (every sample, run or not), columns
+    # named by design_columns (the random parameters): only Morris files have them.
+    design_points: Optional[np.ndarray] = None
+    design_columns: List[str] = field(default_factory=list)
 
     @property
     def n_runs(self) -> int:
@@ -357,6 +361,9 @@ def _load(f, path: str, with_trajectories: bool) -> Results:
         metric_definitions=definitions, param_describe=describe,
         reference_name=reference_name)
     res.attrs["runs_not_done"] = int(n - keep.size)
+    if "design" in f and "unit_point" in f["design"]:
+        res.design_points = np.asarray(f["design"]["unit_point"][()], dtype=float)
+        res.design_columns = _strings_attr(f["design"].attrs.get("columns", []))
     if with_trajectories:
         _read_trajectories(f, res)
     return res

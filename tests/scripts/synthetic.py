@@ -98,12 +98,14 @@ def write(path, *, n_samples: int = 10, variants=None,
           trajectory_samples: Sequence[int] = (0,), study: Optional[dict] = None,
           format_version: int = 1, seed: int = 7,
           extra_metrics: Optional[Dict[str, str]] = None,
-          study_warnings: Optional[list] = None) -> str:
+          study_warnings: Optional[list] = None,
+          design: Optional[Tuple[List[str], np.ndarray]] = None) -> str:
     """params: name -> (pointer, per-sample values). failures: (sample, variant) -> (status,
     message); failed runs get NaN metrics. extra_metrics: name -> units of metrics beyond
     METRICS that metric_fn returns (e.g. the controller's command_chatter). study_warnings: the
     root attribute of that name (a list of {pointer, message}); None leaves it out, as in files
-    written before numerics version 3."""
+    written before numerics version 3. design: (column names, samples x k unit-cube points),
+    written as /design/unit_point as the engine's morris design does."""
     names = METRICS + list(extra_metrics or {})
     units = {**UNITS, **(extra_metrics or {})}
     variants = variants if variants is not None else factorial_variants(
@@ -168,6 +170,10 @@ def write(path, *, n_samples: int = 10, variants=None,
             mg[m] = metrics[m]
             mg[m].attrs["units"] = units[m]
             mg[m].attrs["definition"] = f"synthetic {m}"
+        if design is not None:
+            dg = f.create_group("design")
+            dg.attrs["columns"] = np.array(design[0], dtype=object)
+            dg["unit_point"] = np.asarray(design[1], dtype=float)
         tg = f.create_group("trajectories")
         for s in trajectory_samples:
             sg = tg.create_group(f"sample_{s}")

@@ -57,6 +57,8 @@ std::vector<std::string> recomputable_differences(const Results& a, const Result
         !layout::bits_equal(a.params[i].values, b.params[i].values))
       d.push_back("params/" + a.params[i].name);
   cmp(same_params, "params (names)");
+  cmp(a.design_columns == b.design_columns && layout::bits_equal(a.design_points, b.design_points),
+      "design/unit_point");
   bool same_specs =
       a.metric_specs.size() == b.metric_specs.size() && a.metrics.size() == b.metrics.size();
   for (std::size_t m = 0; same_specs && m < a.metric_specs.size(); ++m)

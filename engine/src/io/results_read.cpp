@@ -121,6 +121,13 @@ Results read_results(const fs::path& p) {
     c.describe = h5::attr_string(d, "describe");
     r.params.push_back(std::move(c));
   }
+  if (h5::exists(f, "design")) {
+    h5::Handle design = h5::open_group(f, "design");
+    r.design_columns = h5::attr_strings(design, "columns");
+    h5::Handle d = h5::open_dataset(design, "unit_point");
+    h5::expect_shape(d, "design/unit_point", {r.sample_count, r.design_columns.size()});
+    r.design_points = h5::read_vector<double>(design, "unit_point");
+  }
   h5::Handle metrics = h5::open_group(f, "metrics");
   for (const auto& name : h5::attr_strings(metrics, "names")) {
     h5::Handle d = h5::open_dataset(metrics, name);

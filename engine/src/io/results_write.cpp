@@ -140,6 +140,12 @@ void write_everything(hid_t f, const Results& r, const h5::Storage& st) {
     h5::set_attr(d, "describe", p.describe);
   }
   h5::set_attr(params, "names", pnames);
+  if (!r.design_columns.empty()) {
+    h5::Handle design = h5::create_group(f, "design");
+    h5::set_attr(design, "columns", r.design_columns);
+    h5::write_vector<double>(design, "unit_point", std::span<const double>(r.design_points), st,
+                             r.design_columns.size(), &kNaN);
+  }
 
   h5::Handle metrics = h5::create_group(f, "metrics");
   std::vector<std::string> mnames;

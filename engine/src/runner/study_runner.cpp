@@ -70,6 +70,13 @@ io::Results make_skeleton(const study::Study& s, const Shard& shard) {
     for (std::size_t j = 0; j < r.params.size(); ++j)
       r.params[j].values.insert(r.params[j].values.end(), V, values.at(j));
   }
+  if (s.design && s.design->kind() == study::DesignKind::morris) {
+    for (const auto i : s.random_parameters) r.design_columns.push_back(s.parameters[i].name);
+    for (std::uint64_t k = 0; k < r.sample_count; ++k) {
+      const auto u = study::unit_point(s, k);
+      r.design_points.insert(r.design_points.end(), u.begin(), u.end());
+    }
+  }
   io::allocate_rows(r);
   return r;
 }

@@ -7,6 +7,8 @@
 #include "quadmc/random/sobol.hpp"
 #include "quadmc/random/stream.hpp"
 
+#include "draw.hpp"
+
 namespace quadmc::study {
 
 namespace {
@@ -14,12 +16,6 @@ namespace {
 struct LhsState {
   std::vector<std::vector<std::uint64_t>> perm;  // perm[j][r]: stratum of row r in dimension j
 };
-
-std::uint64_t below(random::Stream& s, std::uint64_t n) {
-  // floor(u n) with 53-bit u: bias below 2^-53 n, deterministic everywhere.
-  const auto k = static_cast<std::uint64_t>(s.uniform() * static_cast<double>(n));
-  return k < n ? k : n - 1;
-}
 
 std::shared_ptr<const random::Sobol> make_sobol(unsigned dims, std::uint64_t seed, bool scramble) {
   return scramble ? std::make_shared<const random::Sobol>(dims, seed)
@@ -29,12 +25,13 @@ std::shared_ptr<const random::Sobol> make_sobol(unsigned dims, std::uint64_t see
 }  // namespace
 
 Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed,
-               bool scramble)
+               bool scramble, const MorrisSpec& morris)
     : kind_(kind),
       samples_(samples),
       dims_(dimensions),
       seed_(seed),
-      first_point_(scramble ? 0 : 1) {
+      first_point_(scramble ? 0 : 1),
+      levels_(morris.levels) {
   if (dimensions > max_dimensions(kind))
     throw std::invalid_argument("design supports at most " + std::to_string(max_dimensions(kind)) +
                                 " random parameters");
@@ -49,7 +46,7 @@ Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, s
         p.resize(samples_);
         std::iota(p.begin(), p.end(), std::uint64_t{0});
         random::Stream s(seed_, j, random::Purpose::lhs_permutation);
-        for (std::uint64_t i = samples_; i > 1; --i) std::swap(p[i - 1], p[below(s, i)]);
+        for (std::uint64_t i = samples_; i > 1; --i) std::swap(p[i - 1], p[detail::below(s, i)]);
       }
       state_ = st;
       break;
@@ -59,6 +56,10 @@ Design::Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, s
       break;
     case DesignKind::saltelli:
       if (dims_ > 0) state_ = make_sobol(static_cast<unsigned>(2 * dims_), seed_, scramble);
+      break;
+    case DesignKind::morris:
+      state_ = std::make_shared<const std::vector<std::uint32_t>>(
+          morris_levels(seed_, dims_, morris, samples_));
       break;
   }
 }
@@ -75,7 +76,14 @@ std::size_t Design::max_dimensions(DesignKind kind) noexcept {
 }
 
 std::uint64_t Design::rows() const noexcept {
-  return kind_ == DesignKind::saltelli ? samples_ * (dims_ + 2) : samples_;
+  switch (kind_) {
+    case DesignKind::saltelli:
+      return samples_ * (dims_ + 2);
+    case DesignKind::morris:
+      return samples_ * (dims_ + 1);
+    default:
+      return samples_;
+  }
 }
 
 void Design::point(std::uint64_t row, std::span<double> u) const {
@@ -108,6 +116,11 @@ void Design::point(std::uint64_t row, std::span<double> u) const {
         const bool from_b = (m == dims_ + 1) || (m == j + 1);
         u[j] = sob.coordinate(i + first_point_, static_cast<unsigned>(from_b ? dims_ + j : j));
       }
+      break;
+    }
+    case DesignKind::morris: {
+      const auto& lv = *static_cast<const std::vector<std::uint32_t>*>(state_.get());
+      for (std::size_t j = 0; j < dims_; ++j) u[j] = morris_unit(lv[row * dims_ + j], levels_);
       break;
     }
   }

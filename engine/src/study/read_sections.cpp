@@ -29,17 +29,56 @@ std::string name_problem(const std::string& name) {
   return "";
 }
 
+namespace {
+// /sampling/levels and /sampling/pool: only with the morris design, whose r is /sampling/samples.
+void read_morris(Ctx& c, const json& j, SamplingSpec& out) {
+  const bool morris = out.design == DesignKind::morris;
+  const auto n = j.find("samples");
+  const bool n_read = n == j.end() || (n->is_number_integer() && n->get<std::int64_t>() >= 1);
+  if (morris && n_read && out.samples < 2)
+    c.expected("/sampling/samples", j.value("samples", json(out.samples)),
+               "at least 2 trajectories for the morris design (r >= 2: sigma needs two "
+               "elementary effects per parameter)");
+  for (const char* key : {"levels", "pool"}) {
+    const auto it = j.find(key);
+    if (it == j.end()) continue;
+    const std::string at = std::string("/sampling/") + key;
+    if (!morris) {
+      c.expected(at, *it, "no " + std::string(key) + " (only the morris design has " + key + ")");
+      continue;
+    }
+    const bool levels = key == std::string("levels");
+    const std::int64_t lo = levels ? 2 : static_cast<std::int64_t>(out.samples);
+    const std::int64_t hi = levels ? 1000 : static_cast<std::int64_t>(kMaxMorrisPool);
+    const bool none = !levels && it->is_number_integer() && it->get<std::int64_t>() == 0;
+    if (!none &&
+        (!it->is_number_integer() || it->get<std::int64_t>() < lo || it->get<std::int64_t>() > hi))
+      c.expected(
+          at, *it,
+          levels
+              ? "an integer number of levels p, 2 <= p <= 1000 (even p recommended)"
+              : "an integer pool of candidate trajectories M, r = " + std::to_string(out.samples) +
+                    " <= M <= " + std::to_string(kMaxMorrisPool) + " (or 0: no optimisation)");
+    else if (levels)
+      out.morris.levels = it->get<unsigned>();
+    else
+      out.morris.pool = it->get<std::uint64_t>();
+  }
+}
+}  // namespace
+
 void read_sampling(Ctx& c, const json& j, SamplingSpec& out) {
   if (!j.is_object()) {
     c.expected("/sampling", j, "an object {design, samples, allow_large}");
   } else {
-    c.keys(j, "/sampling", {"design", "samples", "allow_large", "scramble"});
+    c.keys(j, "/sampling", {"design", "samples", "allow_large", "scramble", "levels", "pool"});
     if (auto d = j.find("design"); d != j.end()) {
       const auto* pos = d->is_string() ? std::find(std::begin(kDesignNames), std::end(kDesignNames),
                                                    d->get<std::string>())
                                        : std::end(kDesignNames);
       if (pos == std::end(kDesignNames))
-        c.expected("/sampling/design", *d, "one of \"random\", \"lhs\", \"sobol\", \"saltelli\"");
+        c.expected("/sampling/design", *d,
+                   "one of \"random\", \"lhs\", \"sobol\", \"saltelli\", \"morris\"");
       else
         out.design = static_cast<DesignKind>(pos - std::begin(kDesignNames));
     }
@@ -49,6 +88,7 @@ void read_sampling(Ctx& c, const json& j, SamplingSpec& out) {
       else
         out.samples = n->get<std::uint64_t>();
     }
+    read_morris(c, j, out);
     if (auto a = j.find("scramble"); a != j.end()) {
       if (!a->is_boolean())
         c.expected("/sampling/scramble", *a, "true or false");

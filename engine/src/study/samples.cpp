@@ -7,14 +7,30 @@ namespace quadmc::study {
 
 using nlohmann::json;
 
-std::vector<double> sample_values(const Study& s, std::uint64_t sample) {
+namespace {
+void check_sample(const Study& s, std::uint64_t sample) {
   if (sample >= s.sample_count())
     throw std::out_of_range("sample " + std::to_string(sample) + " of a study with " +
                             std::to_string(s.sample_count()) + " samples");
+}
+}  // namespace
+
+std::vector<double> unit_point(const Study& s, std::uint64_t sample) {
+  check_sample(s, sample);
+  std::vector<double> u(s.random_parameters.size());
+  if (u.empty()) return u;
+  if (s.design->kind() == DesignKind::random)
+    s.design->random_point(sample, u);
+  else
+    s.design->point(sample % s.design_rows(), u);
+  return u;
+}
+
+std::vector<double> sample_values(const Study& s, std::uint64_t sample) {
+  check_sample(s, sample);
   std::vector<double> out(s.parameters.size(), 0.0);
   const std::uint64_t rows = s.design_rows();
   std::uint64_t g = sample / rows;
-  const std::uint64_t r = sample % rows;
   // Mixed radix, the last grid parameter fastest (the first listed is slowest).
   for (std::size_t i = s.grid_parameters.size(); i-- > 0;) {
     const auto& p = s.parameters[s.grid_parameters[i]];
@@ -25,11 +41,7 @@ std::vector<double> sample_values(const Study& s, std::uint64_t sample) {
   }
   const std::size_t k = s.random_parameters.size();
   if (k > 0) {
-    std::vector<double> u(k);
-    if (s.design->kind() == DesignKind::random)
-      s.design->random_point(sample, u);
-    else
-      s.design->point(r, u);
+    const std::vector<double> u = unit_point(s, sample);
     for (std::size_t j = 0; j < k; ++j) {
       const auto& p = s.parameters[s.random_parameters[j]];
       const double q = random::quantile(p.distribution, u[j]);

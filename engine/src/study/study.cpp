@@ -16,6 +16,11 @@ using nlohmann::json;
 
 namespace {
 
+double morris_pool_cost(std::uint64_t m, std::size_t k) {
+  const double kk = static_cast<double>(k);
+  return static_cast<double>(m) * static_cast<double>(m) * (kk + 1) * (kk + 1) * kk / 2;
+}
+
 constexpr std::uint64_t kSaturated = std::numeric_limits<std::uint64_t>::max();
 
 std::uint64_t mul_sat(std::uint64_t a, std::uint64_t b) {
@@ -185,16 +190,31 @@ Study parse(const json& j, const ParseOptions& options) {
                              std::to_string(Design::max_dimensions(s.sampling.design)) +
                              " for the " + kDesignNames[static_cast<int>(s.sampling.design)] +
                              " design");
-  } else if (s.sampling.design == DesignKind::saltelli && k == 0) {
-    c.add("/sampling/design",
-          "found \"saltelli\" with no random parameters, expected at least one "
-          "non-grid parameter");
+  } else if ((s.sampling.design == DesignKind::saltelli ||
+              s.sampling.design == DesignKind::morris) &&
+             k == 0) {
+    c.add("/sampling/design", "found \"" +
+                                  std::string(kDesignNames[static_cast<int>(s.sampling.design)]) +
+                                  "\" with no random parameters, expected at least one "
+                                  "non-grid parameter");
+  } else if (s.sampling.design == DesignKind::morris && s.sampling.morris.pool > 0 &&
+             morris_pool_cost(s.sampling.morris.pool, k) > 4e9) {
+    c.add("/sampling/pool",
+          "found " + std::to_string(s.sampling.morris.pool) + " candidates for " +
+              std::to_string(k) +
+              " random parameters, expected M^2 (k + 1)^2 k / 2 <= 4e9 (the optimisation "
+              "compares every pair of candidates point by point: a few seconds at most)");
+  } else if (s.sampling.design == DesignKind::morris && s.sampling.samples > 100000) {
+    c.add("/sampling/samples",
+          "found " + std::to_string(s.sampling.samples) +
+              ", expected at most 100000 trajectories for morris (its levels are held in memory)");
   } else if (s.sampling.design == DesignKind::lhs && s.sampling.samples > 10000000) {
     c.add("/sampling/samples",
           "found " + std::to_string(s.sampling.samples) +
               ", expected at most 10000000 for lhs (its permutations are held in memory)");
   } else if (s.sampling.samples <= (std::uint64_t{1} << 31)) {
-    s.design.emplace(s.sampling.design, s.sampling.samples, k, s.seed, s.sampling.scramble);
+    s.design.emplace(s.sampling.design, s.sampling.samples, k, s.seed, s.sampling.scramble,
+                     s.sampling.morris);
   } else {
     c.add("/sampling/samples",
           "found " + std::to_string(s.sampling.samples) + ", expected at most 2^31");
@@ -290,6 +310,10 @@ Study parse(const json& j, const ParseOptions& options) {
                    {"run_time_limit_s", s.outputs.run_time_limit_s}}}};
   // Only when on, so that the canonical form (and its hash) of unscrambled studies is unchanged.
   if (s.sampling.scramble) s.canonical["sampling"]["scramble"] = true;
+  if (s.sampling.design == DesignKind::morris) {
+    s.canonical["sampling"]["levels"] = s.sampling.morris.levels;
+    s.canonical["sampling"]["pool"] = s.sampling.morris.pool;
+  }
   return s;
 }
 }  // namespace

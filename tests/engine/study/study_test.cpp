@@ -97,7 +97,7 @@ TEST(Study, SampleValuesArePureAndIndependentOfCallOrder) {
 // Samples computed by several threads in interleaved order equal the serial ones bit for bit
 // (the design state is shared read-only; each sample builds its own streams).
 TEST(Study, SampleValuesAreIdenticalSerialAndThreaded) {
-  for (const char* design : {"random", "lhs", "sobol", "saltelli"}) {
+  for (const char* design : {"random", "lhs", "sobol", "saltelli", "morris"}) {
     const Study s = parse_study(json{
         {"name", "threads"},
         {"seed", 3},

@@ -71,6 +71,11 @@ struct Results {
   std::vector<std::uint8_t> done;
   std::vector<std::uint64_t> checksum;  // per sample: sample_checksum() once done, else 0
   std::vector<ParamColumn> params;
+  // The design's unit-cube points, sample-major: sample_count rows of design_columns.size()
+  // coordinates, one per random parameter (named). Only the morris design writes them (the report
+  // rebuilds its trajectories from them); empty for other designs and older files.
+  std::vector<double> design_points;
+  std::vector<std::string> design_columns;
   std::vector<MetricSpec> metric_specs;
   std::vector<std::vector<double>> metrics;  // [metric][run]
 

@@ -21,6 +21,7 @@ enum class Purpose : std::uint64_t {
   lhs_permutation = 4,
   lhs_jitter = 5,
   sobol_scramble = 6,
+  morris = 7,
   test = 99
 };
 

@@ -8,16 +8,19 @@
 #include <span>
 #include <vector>
 
+#include "quadmc/study/morris.hpp"
+
 namespace quadmc::study {
 
-enum class DesignKind { random, lhs, sobol, saltelli };
-inline constexpr const char* kDesignNames[] = {"random", "lhs", "sobol", "saltelli"};
+enum class DesignKind { random, lhs, sobol, saltelli, morris };
+inline constexpr const char* kDesignNames[] = {"random", "lhs", "sobol", "saltelli", "morris"};
 
 struct SamplingSpec {
   DesignKind design = DesignKind::random;
-  std::uint64_t samples = 1;  // random/lhs/sobol: rows; saltelli: N base samples
+  std::uint64_t samples = 1;  // random/lhs/sobol: rows; saltelli: N base samples; morris: r
   bool allow_large = false;   // permit more runs than the study limit
   bool scramble = false;      // sobol/saltelli: scrambled Sobol points keyed by the seed
+  MorrisSpec morris;          // morris: levels p and the optimisation's pool
 };
 
 // The rows of a design for k random parameters.
@@ -36,16 +39,18 @@ struct SamplingSpec {
 //             A_i and B_i are the first and last k coordinates of the 2k-dimensional Sobol point
 //             i + 1 (point i when scrambled; Saltelli 2010; the SALib order without second-order
 //             rows).
+//   morris:   r trajectories, rows = r (k + 1); row t (k + 1) + i is point i of trajectory t
+//             (morris.hpp), coordinate j at the centre of its level's stratum, (l + 1/2) / p.
 class Design {
  public:
   Design(DesignKind kind, std::uint64_t samples, std::size_t dimensions, std::uint64_t seed,
-         bool scramble = false);
+         bool scramble = false, const MorrisSpec& morris = {});
 
   DesignKind kind() const noexcept { return kind_; }
   std::size_t dimensions() const noexcept { return dims_; }
   std::uint64_t rows() const noexcept;
-  // Unit-cube point of row r for the structured designs (lhs, sobol, saltelli). For `random`
-  // the point depends on the global sample index: use random_point().
+  // Unit-cube point of row r for the structured designs (lhs, sobol, saltelli, morris). For
+  // `random` the point depends on the global sample index: use random_point().
   void point(std::uint64_t row, std::span<double> u) const;
   // The `random` design's point for global sample k.
   void random_point(std::uint64_t sample, std::span<double> u) const;
@@ -58,7 +63,8 @@ class Design {
   std::size_t dims_;
   std::uint64_t seed_;
   std::uint64_t first_point_;  // Sobol index of row 0: 1 (skip the origin), 0 when scrambled
-  std::shared_ptr<const void> state_;  // lhs permutations or Sobol directions, shared by copies
+  unsigned levels_;            // morris: p
+  std::shared_ptr<const void> state_;  // lhs permutations, Sobol directions or Morris levels
 };
 
 }  // namespace quadmc::study

@@ -70,6 +70,9 @@ Study load_study(const std::filesystem::path& path, const ParseOptions& options 
 // Parse JSON text with line/column errors (throws ValidationError with pointer "").
 nlohmann::json parse_json_text(const std::string& text);
 
+// The design's unit-cube point of a sample: one coordinate per random parameter, in listed order
+// (empty without random parameters). Pure.
+std::vector<double> unit_point(const Study& s, std::uint64_t sample);
 // One value per parameter for a sample (pure). Grid/choice parameters with non-numeric values
 // give the index of the value (ParameterSpec::reports_index).
 std::vector<double> sample_values(const Study& s, std::uint64_t sample);
