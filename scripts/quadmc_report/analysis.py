@@ -11,6 +11,7 @@ import numpy as np
 
 from . import inert as rinert
 from . import io as rio
+from . import morris
 from . import paper
 from . import parameters
 from . import probability
@@ -49,6 +50,8 @@ class Analysis:
     # pointer, for the listing).
     inert: "rinert.InertCheck" = field(default_factory=lambda: rinert.InertCheck())
     all_params: Dict[str, str] = field(default_factory=dict)
+    # Morris screening rows (morris.analyse), empty unless the study used the morris design.
+    morris: List[dict] = field(default_factory=list)
 
 
 def _per_sample_params(res: "rio.Results"):
@@ -104,8 +107,10 @@ def _ordered(res, name) -> bool:
 def _sensitivity(res, pairing, level, n_boot, seed, notes):
     if not res.params:
         return None, []
-    samples, p, names = _per_sample_params(res)
     sampling = res.study.get("sampling", {}) if isinstance(res.study, dict) else {}
+    if isinstance(sampling, dict) and sampling.get("design") == "morris":
+        return None, []  # screened by elementary effects instead (section "Morris screening")
+    samples, p, names = _per_sample_params(res)
     wants_saltelli = isinstance(sampling, dict) and "saltelli" in {
         str(v) for v in sampling.values() if isinstance(v, str)}
     found = _saltelli_blocks(res, samples, p, names) if wants_saltelli else None
@@ -311,4 +316,6 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
     a.inert = inert
     a.all_params = all_params
     a.probabilities = probability.by_variant(res, a.thresholds, level)
+    a.morris = [r for r in morris.analyse(full_res, n_boot, seed, level)
+                if r["parameter"] not in inert.inert]
     return a

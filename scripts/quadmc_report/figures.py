@@ -278,7 +278,7 @@ def _any_wind(a) -> bool:
 
 def make_all(a, outdir: str):
     """({figure key: PNG path}, {figure key: caption}) of every figure that applies."""
-    from . import figures_params, figures_stats
+    from . import figures_morris, figures_params, figures_stats
     figdir = os.path.join(outdir, "figures")
     os.makedirs(figdir, exist_ok=True)
     paths, captions = {}, {}
@@ -300,6 +300,14 @@ def make_all(a, outdir: str):
         path = fn(a, figdir)
         if path:
             paths[key], captions[key] = path, STATS_CAPTIONS[key]
+    morris_path = figures_morris.make(a, figdir)
+    if morris_path:
+        paths["morris"], captions["morris"] = morris_path, (
+            "Morris screening: each parameter's mu* (mean absolute elementary effect: how much "
+            "it matters) against sigma (spread of its effects: non-linearity or interactions; "
+            "above the dashed line sigma > mu*), with percentile bootstrap intervals over "
+            "trajectories; top row the reference variant, then each variant's difference from "
+            "it (the factor's effect screened).")
     if "effects" in captions and a.strata is not None:
         captions["effects"] += " Grid study: the bootstrap resamples within each grid point."
     return paths, captions

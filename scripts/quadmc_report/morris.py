@@ -51,36 +51,41 @@ def elementary_effects(u: np.ndarray, y: np.ndarray, levels: int) -> np.ndarray:
 
 
 def _stats(ee: np.ndarray) -> Dict[str, np.ndarray]:
-    """mu, mu* and sigma per column over the finite effects (sigma: n - 1 in the denominator)."""
+    """mu, mu* and sigma over the finite effects of axis -2 (trajectories) of `ee` (..., r, k);
+    sigma with n - 1 in the denominator, as Morris and SALib."""
     ok = np.isfinite(ee)
-    n = ok.sum(axis=0)
+    n = ok.sum(axis=-2)
     z = np.where(ok, ee, 0.0)
     with np.errstate(invalid="ignore", divide="ignore"):
-        mu = z.sum(axis=0) / n
-        mu_star = np.abs(z).sum(axis=0) / n
-        var = (np.where(ok, ee - mu, 0.0) ** 2).sum(axis=0) / (n - 1)
+        mu = z.sum(axis=-2) / n
+        mu_star = np.abs(z).sum(axis=-2) / n
+        dev = np.where(ok, ee - np.expand_dims(mu, -2), 0.0)
+        var = (dev ** 2).sum(axis=-2) / (n - 1)
     return {"mu": mu, "mu_star": mu_star, "sigma": np.sqrt(np.where(n > 1, var, np.nan)),
             "n": n}
+
+
+KEYS = ("mu", "mu_star", "sigma")
+_CHUNK = 250  # bootstrap replicates evaluated at once (memory: chunk x r x k doubles)
 
 
 def screen(ee: np.ndarray, n_boot: int, seed: int, level: float) -> Dict[str, np.ndarray]:
     """mu, mu*, sigma per parameter (column of `ee`) and percentile bootstrap intervals over
     the trajectories (rows resampled whole: a trajectory's effects share its base point)."""
     out = _stats(ee)
-    r = ee.shape[0]
+    r, k = ee.shape
     if r < 2 or n_boot < 1:
-        for key in ("mu", "mu_star", "sigma"):
-            out[key + "_lo"] = out[key + "_hi"] = np.full(ee.shape[1], np.nan)
+        for key in KEYS:
+            out[key + "_lo"] = out[key + "_hi"] = np.full(k, np.nan)
         return out
     idx = st.bootstrap_indices(r, n_boot, seed)
-    boot = {key: np.empty((n_boot, ee.shape[1])) for key in ("mu", "mu_star", "sigma")}
-    for b in range(n_boot):
-        s = _stats(ee[idx[b]])
-        for key in boot:
-            boot[key][b] = s[key]
-    for key, values in boot.items():
-        lo, hi = st.percentile_ci(values, level)
-        out[key + "_lo"], out[key + "_hi"] = lo, hi
+    boot = {key: np.empty((n_boot, k)) for key in KEYS}
+    for first in range(0, n_boot, _CHUNK):
+        part = _stats(ee[idx[first:first + _CHUNK]])
+        for key in KEYS:
+            boot[key][first:first + _CHUNK] = part[key]
+    for key in KEYS:
+        out[key + "_lo"], out[key + "_hi"] = st.percentile_ci(boot[key], level)
     return out
 
 

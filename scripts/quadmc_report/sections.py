@@ -218,6 +218,36 @@ def sensitivity(a) -> list:
                                      [("table", header, body)])]
 
 
+def morris_screening(a) -> list:
+    """mu*, mu and sigma per parameter (morris.py), ranked by mu*, for the figure's variant and
+    contrasts and its metrics; every row in morris.csv."""
+    from . import figures_morris
+    sampling = a.res.study.get("sampling", {})
+    labels, metrics = figures_morris.shown(a), figures_morris.metrics_shown(a)
+    rows = sorted((r for r in a.morris if r["of"] in labels and r["metric"] in metrics),
+                  key=lambda r: (metrics.index(r["metric"]), labels.index(r["of"]),
+                                 -r["mu_star"]))
+    body = [[r["metric"], r["of"], r["parameter"],
+             numbers.with_interval(r["mu_star"], r["mu_star_lo"], r["mu_star_hi"]),
+             numbers.with_interval(r["mu"], r["mu_lo"], r["mu_hi"]),
+             numbers.with_interval(r["sigma"], r["sigma_lo"], r["sigma_hi"]), r["trajectories"]]
+            for r in rows]
+    p = int(sampling.get("levels", 4))
+    text = (f"Morris elementary effects: {sampling.get('samples')} trajectories of p = {p} "
+            f"levels (grid step delta = {p // 2}/{p - 1}; optimisation pool "
+            f"{sampling.get('pool') or 'none'}). mu* = mean |EE| ranks the parameters "
+            "(Campolongo et al. 2007), mu = mean EE (its sign: the direction), sigma = their "
+            "standard deviation (non-linear or interacting when comparable to mu*). Effects are "
+            "in metric units per unit of the parameter's grid coordinate (its quantile from the "
+            "first level to the last). Rows 'A - B' screen the factor effect: the elementary "
+            "effects of the paired difference between variant A and the reference B. Intervals: "
+            "percentile bootstrap over trajectories.")
+    return [("p", text), ("img", "morris"),
+            ("details", f"{len(body)} rows (table; all variants in morris.csv)",
+             [("table", ["metric", "of", "parameter", "mu* [interval]", "mu [interval]",
+                         "sigma [interval]", "trajectories"], body)])]
+
+
 def wind(a) -> list:
     s = a.wind_spec
     blocks = [("p", "Gust sequence eq (18) recomputed in Python from the study "

@@ -152,6 +152,8 @@ def build(a, figures: Dict[str, str]) -> List[tuple]:
     sections_ += [("Variance shares", sections.shares(a))]
     if a.sensitivity_method:
         sections_.append(("Sensitivity to the sampled parameters", sections.sensitivity(a)))
+    if a.morris:
+        sections_.append(("Morris screening", sections.morris_screening(a)))
     sections_ += [("Metric distributions", sections.means(a)),
                   ("Runs and failures", sections.runs(a)),
                   ("Metrics and parameters", sections.definitions(a))]

@@ -106,6 +106,10 @@ TABLE1_HEADER = ["rotor", "our e1", "paper e1 (printed)", "our e2", "paper e2 (p
                  "our e2/e1", "paper e2/e1"]
 
 
+MORRIS_HEADER = ["metric", "units", "of", "kind", "parameter", "trajectories", "mu", "mu_lo",
+                 "mu_hi", "mu_star", "mu_star_lo", "mu_star_hi", "sigma", "sigma_lo", "sigma_hi"]
+
+
 def write_all(a, outdir: str) -> List[str]:
     written = [write_csv(os.path.join(outdir, "effects.csv"), EFFECT_HEADER, effect_rows(a)),
                write_csv(os.path.join(outdir, "variance_shares.csv"),
@@ -126,6 +130,9 @@ def write_all(a, outdir: str) -> List[str]:
          "clopper_pearson_high", "wilson_low", "wilson_high"],
         [[r.event, r.variant, r.events, r.runs, r.estimate, r.cp_low, r.cp_high,
           r.wilson_low, r.wilson_high] for r in a.probabilities]))
+    if a.morris:
+        written.append(write_csv(os.path.join(outdir, "morris.csv"), MORRIS_HEADER,
+                                 [[r[h] for h in MORRIS_HEADER] for r in a.morris]))
     if a.modulations:
         written.append(write_csv(
             os.path.join(outdir, "parameter_effects.csv"),

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import synthetic
+from quadmc_report import cli
 from quadmc_report import io as rio
 from quadmc_report import morris
 
@@ -119,9 +120,11 @@ def test_a_failed_point_loses_only_its_two_effects():
     assert list(s["n"]) == [2, 1]  # x0 stepped in both trajectories, x1 only in the second
 
 
-def test_results_file_is_screened_per_variant_and_per_factor_contrast(tmp_path):
+def morris_file(tmp_path, r=60):
+    """A synthetic morris results file: G-function of four parameters (a = 0, 1, 9, 99) in the
+    reference variant; the drag variant adds 2 x0."""
     rng = np.random.Generator(np.random.PCG64(9))
-    p, k, r = 4, 4, 60
+    p, k = 4, 4
     a = np.array([0.0, 1.0, 9.0, 99.0])
     lv = trajectories(rng, r, k, p)
     x = lv / (p - 1)
@@ -141,6 +144,11 @@ def test_results_file_is_screened_per_variant_and_per_factor_contrast(tmp_path):
                            metric_fn=metric_fn, study=study, trajectory_samples=(),
                            params={n: (f"/p/{n}", x[:, i]) for i, n in enumerate(names)},
                            design=(names, unit(lv, p)))
+    return path, names, r
+
+
+def test_results_file_is_screened_per_variant_and_per_factor_contrast(tmp_path):
+    path, names, r = morris_file(tmp_path)
     res = rio.load(path)
     rows = [row for row in morris.analyse(res, 100, 3, 0.95)
             if row["metric"] == "rms_velocity_error"]
@@ -152,3 +160,13 @@ def test_results_file_is_screened_per_variant_and_per_factor_contrast(tmp_path):
     for n in names[1:]:
         assert contrast[n]["mu_star"] == pytest.approx(0.0, abs=1e-12)
     assert all(row["trajectories"] == r for row in rows)
+
+
+def test_report_of_a_morris_file_has_its_section_table_and_figure(tmp_path):
+    path, names, _ = morris_file(tmp_path, r=12)
+    out = cli.run(path, str(tmp_path / "rep"), n_boot=50)
+    assert out["figures"]["morris"].endswith("morris.png")
+    assert (tmp_path / "rep" / "morris.csv").stat().st_size > 0
+    assert not (tmp_path / "rep" / "sensitivity.csv").exists()  # screened, not rank-correlated
+    summary = (tmp_path / "rep" / "summary.md").read_text()
+    assert "Morris screening" in summary and "drag - simplified" in summary
