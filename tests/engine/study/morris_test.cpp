@@ -128,12 +128,13 @@ TEST(Morris, DesignRowsAreTheTrajectoriesAtStratumCentres) {
 // Through a study: the levels are quantiles of the stratum centres, a normal parameter included;
 // the canonical form keeps levels and pool and reads back to the same samples.
 TEST(Morris, StudyMapsLevelsThroughTheQuantiles) {
-  const json j{{"name", "morris"},
-               {"seed", 9},
-               {"parameters",
-                {{{"pointer", "/wind/gusts/1/peak"}, {"uniform", {{"lower", 2.0}, {"upper", 6.0}}}},
-                 {{"pointer", "/vehicle/mass"}, {"normal", {{"mean", 1.0}, {"sd", 0.05}}}}}},
-               {"sampling", {{"design", "morris"}, {"samples", 4}, {"levels", 4}, {"pool", 12}}}};
+  const json j{
+      {"name", "morris"},
+      {"seed", 9},
+      {"parameters",
+       {{{"pointer", "/wind/gusts/1/peak"}, {"uniform", {{"lower", 2.0}, {"upper", 6.0}}}},
+        {{"pointer", "/vehicle/mass"}, {"normal", {{"mean", 1.0}, {"sd", 0.05}, {"lower", 0.5}}}}}},
+      {"sampling", {{"design", "morris"}, {"samples", 4}, {"levels", 4}, {"pool", 12}}}};
   const Study s = parse_study(j);
   EXPECT_EQ(s.sample_count(), 4u * 3);
   const std::set<double> peaks{2.5, 3.5, 4.5, 5.5};
