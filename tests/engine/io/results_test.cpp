@@ -176,6 +176,32 @@ TEST(PartialFile, ReopenedPartialKnowsWhatIsDone) {
   EXPECT_EQ(c.status[0], kStatusNotRun);
 }
 
+// The morris design's unit points (/design/unit_point, samples x k) survive a final file and a
+// reopened partial bit for bit, count as a difference, and are absent from other files.
+TEST(Results, DesignPointsRoundTripAndAreOptional) {
+  Results r = skeleton();
+  r.design_columns = {"vehicle.mass", "other"};
+  for (std::uint64_t k = 0; k < r.sample_count; ++k)
+    r.design_points.insert(r.design_points.end(), {0.125 + 0.25 * (k % 4), 1.0 / 3.0});
+  r.done.assign(r.run_count(), 1);
+  r.complete = true;
+  const auto p = scratch("design.h5");
+  write_results(p, r);
+  const Results back = read_results(p);
+  EXPECT_TRUE(differences(r, back).empty()) << ::testing::PrintToString(differences(r, back));
+  EXPECT_EQ(back.design_columns, r.design_columns);
+  const auto pp = scratch("design.h5.partial");
+  { auto f = PartialFile::create(pp, r); }
+  EXPECT_EQ(PartialFile::open(pp).contents().design_points, r.design_points);
+  Results other = back;
+  other.design_points[3] = std::nextafter(other.design_points[3], 1.0);
+  EXPECT_EQ(differences(back, other), std::vector<std::string>{"design/unit_point"});
+  const auto plain = scratch("plain.h5");
+  write_results(plain, skeleton());
+  EXPECT_TRUE(read_results(plain).design_columns.empty());
+  EXPECT_TRUE(read_results(plain).design_points.empty());
+}
+
 TEST(Merge, ShardsGiveTheSingleFileAndRefuseOverlapOrGap) {
   const auto single = scratch("single.h5");
   {
