@@ -28,8 +28,8 @@ def shown(a) -> List[str]:
 def metrics_shown(a) -> List[str]:
     from .analysis import HEADLINE_METRICS
     names = list(dict.fromkeys(r["metric"] for r in a.morris))
-    return ([m for m in HEADLINE_METRICS if m in names] + [m for m in names
-                                                          if m not in HEADLINE_METRICS])[:MAX_PANELS]
+    headline = [m for m in HEADLINE_METRICS if m in names]
+    return (headline + [m for m in names if m not in HEADLINE_METRICS])[:MAX_PANELS]
 
 
 def _panel(ax, rows, metric, label):

@@ -170,3 +170,50 @@ def test_report_of_a_morris_file_has_its_section_table_and_figure(tmp_path):
     assert not (tmp_path / "rep" / "sensitivity.csv").exists()  # screened, not rank-correlated
     summary = (tmp_path / "rep" / "summary.md").read_text()
     assert "Morris screening" in summary and "drag - simplified" in summary
+
+
+def test_engine_morris_file_has_the_design_the_report_screens(tmp_path):
+    """A real engine file: /design/unit_point holds the trajectories (one parameter moves per
+    step, by p/2 levels), the stored parameter values are the uniform quantiles of the stratum
+    centres, and the report screens it. Skipped without a built engine."""
+    import glob
+    import json
+    import os
+    import subprocess
+    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    candidates = [os.environ.get("QUADMC_BIN", "")] + sorted(
+        glob.glob(os.path.join(root, "build", "*", "bin", "quadmc")))
+    binary = next((c for c in candidates if c and os.access(c, os.X_OK)), None)
+    if binary is None:
+        pytest.skip("no quadmc binary (set QUADMC_BIN)")
+    study = {"name": "morris-tiny", "seed": 3,
+             "base": {"scenario": {"duration": 6.0}, "metrics": {"maneuver_skip": 0.5}},
+             "parameters": [
+                 {"name": "gust1_peak", "pointer": "/wind/gusts/1/peak",
+                  "uniform": {"lower": 2.0, "upper": 5.0}},
+                 {"name": "mass", "pointer": "/vehicle/mass",
+                  "uniform": {"lower": 0.9, "upper": 1.1}}],
+             "sampling": {"design": "morris", "samples": 3, "levels": 4, "pool": 6},
+             "factors": {"full_factorial": ["wind"]}}
+    path = tmp_path / "tiny.json"
+    path.write_text(json.dumps(study))
+    h5 = tmp_path / "tiny.h5"
+    r = subprocess.run([binary, "run", str(path), "-o", str(h5), "--progress", "none"],
+                       capture_output=True, text=True, timeout=600)
+    assert h5.exists(), r.stderr
+    res = rio.load(str(h5))
+    assert res.design_columns == ["gust1_peak", "mass"]
+    u = res.design_points
+    assert u.shape == (9, 2)
+    lv = morris.grid_levels(u, 4)
+    for t in range(3):
+        steps = np.abs(np.diff(lv[3 * t:3 * t + 3], axis=0))
+        assert sorted(steps.max(axis=1).tolist()) == [2, 2]
+        assert np.all((steps > 0).sum(axis=1) == 1)
+    first = res.variant_id == 0
+    for j, (name, lo, hi) in enumerate((("gust1_peak", 2.0, 5.0), ("mass", 0.9, 1.1))):
+        want = lo + (hi - lo) * u[res.sample_id[first], j]
+        np.testing.assert_allclose(res.params[name][first], want, rtol=1e-15)
+    rows = morris.analyse(res, 20, 1, 0.95)
+    assert {row["of"] for row in rows} >= {"simplified", "wind - simplified"}
+    assert all(row["trajectories"] == 3 for row in rows)
