@@ -70,6 +70,25 @@ def _probability_findings(a) -> list:
     return out
 
 
+def _morris_findings(a) -> list:
+    """For a morris study: the three parameters of largest mu* of the first headline metric,
+    for the reference variant and each factor contrast."""
+    from . import figures_morris
+    metrics = figures_morris.metrics_shown(a)
+    if not metrics:
+        return []
+    out = []
+    for label in figures_morris.shown(a):
+        rows = sorted((r for r in a.morris if r["of"] == label and r["metric"] == metrics[0]),
+                      key=lambda r: -r["mu_star"])[:3]
+        if rows and rows[0]["mu_star"] > 0:
+            out.append(f"Morris screening of {metrics[0]} ({label}): largest mu* "
+                       + ", ".join(f"{r['parameter']} {fmt(r['mu_star'], 3)} "
+                                   f"[{fmt(r['mu_star_lo'], 2)}, {fmt(r['mu_star_hi'], 2)}]"
+                                   for r in rows) + f" {rows[0]['units']} per grid unit.")
+    return out
+
+
 def _findings(a) -> list:
     """A few plain sentences a reader can take away; every number is also in a table below."""
     items = []
@@ -97,6 +116,7 @@ def _findings(a) -> list:
             parts.append(f"the {by_metric[m][0].term} effect varies most with {top.parameter} "
                          f"(eta^2 {top.eta2:.2f})")
         items.append(f"{m}: " + "; ".join(parts) + ".")
+    items.extend(_morris_findings(a))
     if a.table1 is not None:
         items.append("Table I pattern: " + ", ".join(
             f"{c.name} {'reproduced' if c.passed else 'NOT reproduced'} ({fmt(c.ours, 3)} vs "

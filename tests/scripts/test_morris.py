@@ -170,6 +170,9 @@ def test_report_of_a_morris_file_has_its_section_table_and_figure(tmp_path):
     assert not (tmp_path / "rep" / "sensitivity.csv").exists()  # screened, not rank-correlated
     summary = (tmp_path / "rep" / "summary.md").read_text()
     assert "Morris screening" in summary and "drag - simplified" in summary
+    # Key findings name the largest mu*: x0 (a = 0) first in the reference, alone in the contrast.
+    assert "Morris screening of rms_velocity_error (simplified): largest mu* x0" in summary
+    assert "Morris screening of rms_velocity_error (drag - simplified): largest mu* x0" in summary
 
 
 def test_engine_morris_file_has_the_design_the_report_screens(tmp_path):
