@@ -220,3 +220,30 @@ def test_engine_morris_file_has_the_design_the_report_screens(tmp_path):
     rows = morris.analyse(res, 20, 1, 0.95)
     assert {row["of"] for row in rows} >= {"simplified", "wind - simplified"}
     assert all(row["trajectories"] == 3 for row in rows)
+
+
+def test_validate_and_plan_state_the_morris_design():
+    """`quadmc validate` prints r, p, delta and the spread the optimisation won over the first r
+    candidates; `quadmc plan` numbers each sample's trajectory and step. Needs a built engine."""
+    import glob
+    import os
+    import re
+    import subprocess
+    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+    candidates = [os.environ.get("QUADMC_BIN", "")] + sorted(
+        glob.glob(os.path.join(root, "build", "*", "bin", "quadmc")))
+    binary = next((c for c in candidates if c and os.access(c, os.X_OK)), None)
+    if binary is None:
+        pytest.skip("no quadmc binary (set QUADMC_BIN)")
+    study = os.path.join(root, "studies", "morris-screening.json")
+    out = subprocess.run([binary, "validate", study, "--no-estimate"], capture_output=True,
+                         text=True, timeout=120).stdout
+    assert "morris: 20 trajectories of k + 1 = 19 points, p = 4 levels, delta = 2/3" in out
+    m = re.search(r"the 20 most spread of 100 candidates .*spread ([0-9.]+) "
+                  r"\(the first 20 candidates: ([0-9.]+)\)", out)
+    assert m and float(m.group(1)) > float(m.group(2)), out
+    plan = subprocess.run([binary, "plan", study, "--csv"], capture_output=True, text=True,
+                          timeout=120).stdout.splitlines()
+    assert plan[0].startswith("sample_id,trajectory,step,mass,")
+    assert [line.split(",")[1:3] for line in plan[1:3]] == [["0", "0"], ["0", "1"]]
+    assert plan[20].split(",")[:3] == ["19", "1", "0"] and len(plan) == 1 + 380
