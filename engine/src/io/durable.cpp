@@ -1,7 +1,8 @@
 #include "quadmc/io/durable.hpp"
 
+#include "quadmc/io/fault.hpp"
+
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -63,29 +64,20 @@ void fsync_dir(const fs::path& dir) {
 
 void durable_rename(const fs::path& from, const fs::path& to) {
   fsync_file(from);
-  fault_point(("before rename to " + to.filename().string()).c_str());
+  fault::point(("before rename to " + to.filename().string()).c_str());
   if (std::rename(from.c_str(), to.c_str()) != 0)
     throw IoError("cannot rename " + from.string() + " to " + to.string(), errno);
   fsync_dir(parent_of(to));
-  fault_point(("after rename to " + to.filename().string()).c_str());
+  fault::point(("after rename to " + to.filename().string()).c_str());
 }
 
 void durable_remove(const fs::path& p) {
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(p, ec))) return;
-  fault_point(("before removing " + p.filename().string()).c_str());
+  fault::point(("before removing " + p.filename().string()).c_str());
   fs::remove_all(p, ec);
   if (ec) throw IoError("cannot remove " + p.string(), ec.value());
   fsync_dir(parent_of(p));
-}
-
-void fault_point(const char* where) {
-  static long count = 0;
-  ++count;
-  if (std::getenv("QUADMC_FAULT_TRACE"))
-    std::cerr << "fault point " << count << ": " << where << "\n";
-  if (const char* at = std::getenv("QUADMC_FAULT_KILL_AT"); at && std::atol(at) == count)
-    ::kill(::getpid(), SIGKILL);
 }
 
 fs::path OutputLock::lock_path(const fs::path& target) {

@@ -5,6 +5,7 @@
 
 #include "layout.hpp"
 #include "quadmc/io/durable.hpp"
+#include "quadmc/io/fault.hpp"
 
 namespace quadmc::io {
 namespace fs = std::filesystem;
@@ -237,7 +238,7 @@ void PartialFile::write(std::span<const SampleRows> batch) {
     if (!s->trajectories.empty()) write_side_file(path_, s->sample, s->trajectories);
   h5::flush(file_);  // fsynced: these rows, and the previous batch's done flags
   unsynced_ = false;
-  fault_point("rows of a batch flushed");
+  fault::point("rows of a batch flushed");
   // 2. Only then the done flags: a flag set on disk always has its rows before it. Handed to the
   //    operating system now (a killed process loses nothing written), fsynced with the next batch
   //    or the next empty write (the batch loops give one within --flush-every's seconds).
@@ -249,7 +250,8 @@ void PartialFile::write(std::span<const SampleRows> batch) {
   }
   h5::flush_to_os(file_);
   unsynced_ = true;
-  fault_point("done flags of a batch flushed");
+  fault::point("done flags of a batch flushed");
+  fault::committed(order.size());
 }
 
 void PartialFile::close() {

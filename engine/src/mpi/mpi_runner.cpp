@@ -9,6 +9,7 @@
 
 #include "coordinator.hpp"
 #include "protocol.hpp"
+#include "quadmc/io/fault.hpp"
 #include "quadmc/io/sha256.hpp"
 #include "quadmc/mpi/wire.hpp"
 #include "quadmc/version.hpp"
@@ -92,6 +93,7 @@ bool launched_by_mpi() {
 std::optional<runner::RunReport> run_study(const study::Study& s,
                                            const runner::RunOptions& options) {
   Session session;
+  io::fault::set_rank(session.rank());  // fault injection: faults for one rank (fault.hpp)
   const std::string sha = io::sha256_hex(s.canonical.dump());
   if (session.rank() != 0) {
     try {

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <thread>
 
+#include "quadmc/io/fault.hpp"
+
 namespace quadmc::runner {
 namespace {
 
@@ -69,10 +71,12 @@ BatchSummary run_batch(std::span<const std::uint64_t> samples, const SampleFunct
                   return;
                 }
                 try {
+                  const io::fault::Task task;  // fault injection: the start event (fault.hpp)
                   const auto take = [&](std::optional<io::SampleRows>& rows) {
                     if (rows) {
                       finished.push(std::move(*rows));
                       notify();
+                      io::fault::sample_finished();  // fault injection: the sample event
                     } else {
                       any_interrupted = true;
                     }

@@ -1,26 +1,17 @@
 // End to end through the real `quadmc` executable: thread determinism, SIGKILL at several points
 // then --resume, Ctrl-C, shards + merge, rerun (and its detection of a changed metric), exit codes.
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <thread>
 
 #include <nlohmann/json.hpp>
 #include "quadmc/io/h5.hpp"
 #include "quadmc/io/results.hpp"
 #include "quadmc/io/sha256.hpp"
-
-extern char** environ;
+#include "support/process.hpp"
 
 namespace quadmc::runner {
 namespace {
@@ -35,46 +26,24 @@ fs::path scratch_dir(const std::string& name) {
   return d;
 }
 
-// Starts `quadmc args...` with stdout+stderr to `log`; returns its pid.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> full{QUADMC_CLI};
-  full.insert(full.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : full) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, QUADMC_CLI, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + std::string(QUADMC_CLI));
-  return pid;
+using test::slurp;
+using test::wait_for;
+
+// Starts `quadmc args...` (extra environment `env`) with stdout+stderr to `log`; returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log,
+            const std::vector<std::string>& env = {}) {
+  return test::spawn(QUADMC_CLI, args, log, env);
 }
 
-// Exit code, or 128 + signal number when killed.
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-int run(const std::vector<std::string>& args, const fs::path& log) {
-  return wait_for(spawn(args, log));
+int run(const std::vector<std::string>& args, const fs::path& log,
+        const std::vector<std::string>& env = {}) {
+  return wait_for(spawn(args, log, env));
 }
 
 // A finished `quadmc run` exits 0 (every flight ok) or 1 (some flights failed, recorded in the
 // file): both leave a complete file. These tests are about the runner, not about the physics.
 bool finished(int rc) {
   return rc == 0 || rc == 1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
 }
 
 std::uint64_t done_samples(const fs::path& partial) {
@@ -138,8 +107,9 @@ TEST(Cli, ExistingOutputNeedsForceAndPartialNeedsResume) {
   EXPECT_TRUE(finished(run({"run", study, "-o", out, "--progress", "none", "--force"}, d / "log")));
 }
 
-// SIGKILL a running child at several moments (each resumed run is killed again), then finish
-// with --resume: every dataset equals an uninterrupted run's, bit for bit.
+// SIGKILL a running child at several points of its work (each resumed run is killed again:
+// during start-up, after a number of committed samples, between a batch's rows and its done
+// flags), then finish with --resume: every dataset equals an uninterrupted run's, bit for bit.
 TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
   const auto d = scratch_dir("kill");
   const auto study = (kData / "kill.json").string();
@@ -150,39 +120,25 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
   const fs::path partial = out.string() + ".partial";
   std::vector<std::string> args{"run", study,        "-o",   out.string(),    "--threads",
                                 "1",   "--progress", "none", "--flush-every", "2"};
-  // Watch the child's partial file while it writes (HDF5's lock would refuse a second opener;
-  // reading a crash-safe partial file concurrently is safe, its metadata never changes).
-  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
-  auto done_now = [&] {
-    try {
-      return done_samples(partial);
-    } catch (const std::exception&) {
-      return std::uint64_t{0};  // not created yet, or caught mid-creation
-    }
-  };
+  // Points are counted in each (resumed) process from its start: point 1 is in the creation of
+  // the partial file; with --flush-every 2 each batch has two points (rows, then done flags), so
+  // point 9 falls between a batch's rows and its flags.
+  const char* schedule[] = {"kill-at-point:1", "kill-at-commit:3", "kill-at-point:9",
+                            "kill-at-commit:10", "kill-at-commit:12"};
   int kills_mid_run = 0;
   std::uint64_t last_done = 0;
-  // Kill at once (during start-up or file creation), then once each target count of finished
-  // samples is on disk, a few milliseconds later (anywhere in a batch or a flush).
-  const std::pair<std::uint64_t, int> schedule[] = {{0, 0}, {3, 3}, {10, 11}, {20, 0}, {30, 7}};
-  for (const auto& [target, extra_ms] : schedule) {
+  for (const char* fault : schedule) {
+    SCOPED_TRACE(fault);
     auto a = args;
     if (fs::exists(partial)) a.push_back("--resume");
-    const pid_t pid = spawn(a, d / "log");
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (target > 0 && done_now() < target && std::chrono::steady_clock::now() < deadline &&
-           waitpid(pid, nullptr, WNOHANG) == 0)
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms));
-    kill(pid, SIGKILL);
-    const int rc = wait_for(pid);
-    if (rc != 128 + SIGKILL) break;  // it finished before the kill
-    const auto done = done_now();
+    ASSERT_EQ(run(a, d / "log", {test::fault(fault)}), 128 + SIGKILL) << slurp(d / "log");
+    const auto done = done_samples(partial);
     EXPECT_GE(done, last_done) << "a resumed run lost finished samples";
     last_done = done;
     if (done > 0 && done < 40) ++kills_mid_run;
   }
-  EXPECT_GE(kills_mid_run, 3) << "the kills did not land while batches were being flushed";
+  EXPECT_GE(last_done, 3u + 10 + 12);
+  EXPECT_EQ(kills_mid_run, 4) << "every kill after the first leaves finished samples on disk";
   auto a = args;
   a.push_back("--resume");
   ASSERT_TRUE(finished(run(a, d / "log"))) << slurp(d / "log");
@@ -190,55 +146,30 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
   expect_same(d / "whole.h5", out);
 }
 
+// Ctrl-C (SIGINT, raised by the run itself once its 5th sample is flown) with no batch of 1000
+// filled: the run flushes what it flew, exits 130 naming --resume, and resumes to the bits of an
+// uninterrupted run.
 TEST(Cli, CtrlCFlushesAndSaysHowToResume) {
   const auto d = scratch_dir("sigint");
   const auto study = (kData / "kill.json").string();
-  // Time an uninterrupted single-thread run, then interrupt another part-way (works on a slow
-  // sanitizer build as on a fast one).
-  const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(finished(
       run({"run", study, "-o", (d / "whole.h5").string(), "--threads", "1", "--progress", "none"},
           d / "log")));
-  const auto whole = std::chrono::steady_clock::now() - t0;
   const fs::path out = d / "r.h5";
   const fs::path partial = out.string() + ".partial";
-  // One timing is noise on a loaded machine (CI once saw the interrupted run finish inside half
-  // the first run's time). Bisect the delay instead: a run that finished was interrupted too
-  // late, one with nothing on disk too early (perhaps before its handler was installed).
-  auto lo = std::chrono::steady_clock::duration::zero();
-  auto hi = whole;
-  bool interrupted_mid_run = false;
-  std::string log;
-  std::uint64_t done = 0;
-  for (int attempt = 0; attempt < 10 && !interrupted_mid_run; ++attempt) {
-    fs::remove(out);
-    fs::remove(partial);
-    fs::remove(d / "log");
-    const pid_t pid = spawn({"run", study, "-o", out.string(), "--threads", "1", "--progress",
-                             "none", "--flush-every", "1000"},
-                            d / "log");
-    const auto delay = (lo + hi) / 2;
-    std::this_thread::sleep_for(delay);
-    kill(pid, SIGINT);
-    const int rc = wait_for(pid);
-    log = slurp(d / "log");
-    if (finished(rc)) {
-      hi = delay;
-      continue;
-    }
-    ASSERT_EQ(rc, 130) << log;
-    const bool handled = log.find("--resume") != std::string::npos;
-    done = handled ? done_samples(partial) : 0;  // unhandled: the file may be half-made
-    if (done == 0) {
-      lo = delay;
-      continue;
-    }
-    interrupted_mid_run = true;
-  }
-  ASSERT_TRUE(interrupted_mid_run) << "no interrupt landed part-way in 10 tries\n" << log;
-  // Flushed on the way out even though no batch of 1000 had filled.
-  EXPECT_GT(done, 0u);
-  EXPECT_LT(done, 40u);
+  fs::remove(d / "log");
+  ASSERT_EQ(run({"run", study, "-o", out.string(), "--threads", "1", "--progress", "none",
+                 "--flush-every", "1000"},
+                d / "log", {test::fault("sigint-at-sample:5")}),
+            130)
+      << slurp(d / "log");
+  EXPECT_NE(slurp(d / "log").find("--resume"), std::string::npos) << slurp(d / "log");
+  // Flushed on the way out even though no batch of 1000 had filled: the 5 samples, rounded up to
+  // the whole lockstep group the 5th was flown in (one thread: no other task was flying; a
+  // group is at most 8 samples, samples_per_batch).
+  const auto done = done_samples(partial);
+  EXPECT_GE(done, 5u);
+  EXPECT_LT(done, 5u + 8);
   ASSERT_TRUE(finished(
       run({"run", study, "-o", out.string(), "--resume", "--progress", "none"}, d / "log")));
   expect_same(d / "whole.h5", out);

@@ -2,7 +2,7 @@
 // Durable file operations for the results files: a file is renamed into place only after it was
 // closed and fsynced, and the directory is fsynced after every rename or removal, so a crash or
 // power loss leaves either the old state or the new one. Plus the lock that keeps two runs off
-// one output, and the kill points the fault-injection tests use.
+// one output. Each rename and removal is a fault point (fault.hpp) for the tests.
 
 #include <filesystem>
 #include <stdexcept>
@@ -23,12 +23,6 @@ void fsync_dir(const std::filesystem::path& dir);
 void durable_rename(const std::filesystem::path& from, const std::filesystem::path& to);
 // Removes a file or a directory tree (if present), then fsyncs the parent directory.
 void durable_remove(const std::filesystem::path& p);
-
-// A kill point for the fault-injection tests: when the environment variable QUADMC_FAULT_KILL_AT
-// is N, the N-th call in this process (counted from 1) sends SIGKILL to the process itself.
-// With QUADMC_FAULT_TRACE set, every call prints "fault point N: where" to stderr. Costs one
-// getenv per call; called only around renames, removals and flushes.
-void fault_point(const char* where);
 
 // An exclusive lock on `target` (NAME.h5): the file NAME.h5.lock, flock()ed for the lifetime of
 // this object and holding "pid P on host H since T". Acquiring fails with LockHeld naming the
