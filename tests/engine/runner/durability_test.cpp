@@ -6,28 +6,20 @@
 //
 // QUADMC_TEST_CLI=<path> runs these against another quadmc binary (e.g. an older build, to see
 // the bugs they reproduce).
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/mount.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <thread>
 
 #include "quadmc/config/numerics.hpp"
 #include "quadmc/io/h5.hpp"
 #include "quadmc/io/results.hpp"
-
-extern char** environ;
+#include "support/process.hpp"
 
 namespace quadmc::runner {
 namespace {
@@ -47,47 +39,18 @@ fs::path scratch_dir(const std::string& name) {
   return d;
 }
 
+using test::slurp;
+using test::wait_for;
+
 // Starts `quadmc args...` (extra environment `env`, "NAME=VALUE") with stdout+stderr to `log`.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& log,
             const std::vector<std::string>& env = {}, const fs::path& cwd = {}) {
-  std::vector<std::string> full{cli()};
-  full.insert(full.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : full) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> envs(env);
-  for (char** e = environ; *e; ++e) envs.emplace_back(*e);
-  std::vector<char*> envp;
-  for (auto& e : envs) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  if (!cwd.empty()) posix_spawn_file_actions_addchdir_np(&fa, cwd.c_str());
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, cli(), &fa, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error(std::string("cannot start ") + cli());
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return test::spawn(cli(), args, log, env, cwd);
 }
 
 int run(const std::vector<std::string>& args, const fs::path& log,
         const std::vector<std::string>& env = {}, const fs::path& cwd = {}) {
   return wait_for(spawn(args, log, env, cwd));
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
 }
 
 bool contains(const std::string& s, const std::string& what) {
@@ -220,7 +183,7 @@ TEST(Durability, KillAtEveryRenameRemovalAndFlushResumesToTheSameBits) {
     SCOPED_TRACE("killed at fault point " + std::to_string(n));
     const fs::path out = d / "k" += std::to_string(n) + ".h5";
     const int rc =
-        run(run_args(study, out), d / "log", {"QUADMC_FAULT_KILL_AT=" + std::to_string(n)});
+        run(run_args(study, out), d / "log", {test::fault("kill-at-point:" + std::to_string(n))});
     ASSERT_EQ(rc, 128 + SIGKILL) << slurp(d / "log");
     // Killed after the final rename: the file is complete (its partial may still be there).
     if (fs::exists(out)) {
@@ -255,7 +218,7 @@ TEST(Durability, FlippedBytesInAPartialAreFoundAndNeverGiveAWrongCompleteFile) {
   ASSERT_GT(kill_at, 0) << trace;
   const fs::path pristine = d / "pristine.h5";
   ASSERT_EQ(run(run_args(study, pristine), d / "log",
-                {"QUADMC_FAULT_KILL_AT=" + std::to_string(kill_at)}),
+                {test::fault("kill-at-point:" + std::to_string(kill_at))}),
             128 + SIGKILL);
   const fs::path partial = pristine.string() + ".partial";
   ASSERT_TRUE(fs::exists(partial));
@@ -310,29 +273,35 @@ TEST(Durability, TwoRunsOnOneOutputOneWinsTheOtherNamesIt) {
   const auto study = (kData / "kill.json").string();
   ASSERT_EQ(run({"run", study, "-o", (d / "whole.h5").string(), "--progress", "none"}, d / "log"),
             0);
-  int named = 0;
-  for (int trial = 0; trial < 8; ++trial) {
+  const fs::path out = d / "r.h5";
+  const std::vector<std::string> args{"run",        study,  "-o",        out.string(),
+                                      "--progress", "none", "--threads", "1"};
+  // The first run stops itself after its first committed sample, holding the output's lock: the
+  // second is refused, naming the holder; continued, the first finishes the file.
+  const pid_t a = spawn(args, d / "a", {test::fault("sigstop-at-commit:1")});
+  ASSERT_TRUE(test::wait_stopped(a).stopped) << slurp(d / "a");
+  EXPECT_EQ(run(args, d / "b"), 2) << slurp(d / "b");
+  const auto lb = slurp(d / "b");
+  EXPECT_TRUE(contains(lb, "being written by another quadmc run")) << lb;
+  EXPECT_TRUE(contains(lb, "pid " + std::to_string(a) + " on host ")) << lb;
+  kill(a, SIGCONT);
+  ASSERT_EQ(wait_for(a), 0) << slurp(d / "a");
+  EXPECT_EQ(compare(d / "whole.h5", out), "");
+  EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  // Started together, whichever order they take: one writes the file, the other exits 2 (the
+  // lock is held, or the finished output exists), and the file is the undisturbed run's.
+  for (int trial = 0; trial < 3; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
-    const fs::path out = d / "r.h5";
     fs::remove(out);
     fs::remove(d / "a");
     fs::remove(d / "b");
-    const std::vector<std::string> args{"run",        study,  "-o",        out.string(),
-                                        "--progress", "none", "--threads", "1"};
-    const pid_t a = spawn(args, d / "a"), b = spawn(args, d / "b");
-    const int ra = wait_for(a), rb = wait_for(b);
-    const auto la = slurp(d / "a"), lb = slurp(d / "b");
-    EXPECT_TRUE((ra == 0 && rb == 2) || (ra == 2 && rb == 0)) << ra << " " << la << "\n"
-                                                              << rb << " " << lb;
-    const auto& loser = ra == 2 ? la : lb;
-    if (contains(loser, "being written by another quadmc run")) {
-      ++named;
-      EXPECT_TRUE(contains(loser, "pid ") && contains(loser, " on host ")) << loser;
-    }
+    const pid_t p = spawn(args, d / "a"), q = spawn(args, d / "b");
+    const int rp = wait_for(p), rq = wait_for(q);
+    EXPECT_TRUE((rp == 0 && rq == 2) || (rp == 2 && rq == 0)) << rp << " " << slurp(d / "a") << "\n"
+                                                              << rq << " " << slurp(d / "b");
     EXPECT_EQ(compare(d / "whole.h5", out), "");
     EXPECT_FALSE(fs::exists(out.string() + ".partial"));
   }
-  EXPECT_GT(named, 0) << "the two runs never overlapped";
 }
 
 // ---- 5. the smaller ways
@@ -358,7 +327,7 @@ TEST(Durability, MergeRefusesAPartialInput) {
   a0.insert(a0.end(), {"--shard", "0/2"});
   a1.insert(a1.end(), {"--shard", "1/2"});
   ASSERT_EQ(run(a0, d / "log"), 0);
-  ASSERT_EQ(run(a1, d / "log", {"QUADMC_FAULT_KILL_AT=8"}), 128 + SIGKILL);
+  ASSERT_EQ(run(a1, d / "log", {test::fault("kill-at-point:8")}), 128 + SIGKILL);
   ASSERT_TRUE(fs::exists(d / "s1.h5.partial"));
   fs::remove(d / "log");
   EXPECT_EQ(run({"merge", (d / "s0.h5").string(), (d / "s1.h5.partial").string(), "-o",
@@ -420,26 +389,22 @@ TEST(Durability, LongVariantNamesAreStoredWholeOrRefusedUpFront) {
   EXPECT_EQ(got[1], b);
 }
 
+// SIGTERM (raised by the run itself once its 3rd sample is flown) stops the run as Ctrl-C does:
+// what was flown is flushed, exit 130, and the message names --resume.
 TEST(Durability, SigtermFlushesAndSaysHowToResume) {
   const auto d = scratch_dir("sigterm");
-  // kill.json with 10 s flights: its 1 s flights can all end within the wait on an idle machine.
-  std::string text = slurp(kData / "kill.json");
-  const std::string one_second = "\"duration\": 1.0";
-  ASSERT_NE(text.find(one_second), std::string::npos);
-  text.replace(text.find(one_second), one_second.size(), "\"duration\": 10.0");
-  const auto study = (d / "kill10.json").string();
-  std::ofstream(study) << text;
   const fs::path out = d / "r.h5";
-  const pid_t pid = spawn({"run", study, "-o", out.string(), "--threads", "1", "--progress", "none",
-                           "--flush-every", "1000"},
-                          d / "log");
-  // Wait until it flies (the partial exists), then a little longer.
-  for (int i = 0; i < 500 && !fs::exists(out.string() + ".partial"); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
-  kill(pid, SIGTERM);
-  ASSERT_EQ(wait_for(pid), 130) << slurp(d / "log");
+  EXPECT_EQ(run({"run", (kData / "kill.json").string(), "-o", out.string(), "--threads", "1",
+                 "--progress", "none", "--flush-every", "1000"},
+                d / "log", {test::fault("sigterm-at-sample:3")}),
+            130)
+      << slurp(d / "log");
   EXPECT_TRUE(contains(slurp(d / "log"), "--resume")) << slurp(d / "log");
+  const auto r = io::read_results(out.string() + ".partial");
+  std::uint64_t done = 0;
+  for (std::uint64_t k = 0; k < r.sample_count; ++k) done += r.sample_done(k);
+  EXPECT_GE(done, 3u);
+  EXPECT_LT(done, r.sample_count);
 }
 
 // The largest limit a study may set (1e9 s; the runner counts in nanoseconds) is no limit at all:
@@ -490,19 +455,20 @@ TEST(Durability, InfoListsFailedRuns) {
   EXPECT_TRUE(contains(info, "drag             crashed        altitude after lift-off")) << info;
 }
 
+// A run stopped (not ended) after its first committed sample still holds its partial file:
+// `quadmc info` says it is running, not that it is damaged.
 TEST(Durability, APartialHeldByALiveRunIsNotCalledDamaged) {
   const auto d = scratch_dir("held");
   const fs::path out = d / "r.h5";
   const pid_t pid = spawn({"run", (kData / "kill.json").string(), "-o", out.string(), "--threads",
                            "1", "--progress", "none"},
-                          d / "log");
-  for (int i = 0; i < 500 && !fs::exists(out.string() + ".partial"); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+                          d / "log", {test::fault("sigstop-at-commit:1")});
+  ASSERT_TRUE(test::wait_stopped(pid).stopped) << slurp(d / "log");
   const int rc = run({"info", out.string() + ".partial"}, d / "info");
   kill(pid, SIGKILL);
   wait_for(pid);
   const auto info = slurp(d / "info");
-  if (rc == 0) GTEST_SKIP() << "the run finished before info looked";
+  EXPECT_NE(rc, 0) << info;
   EXPECT_FALSE(contains(info, "damaged")) << info;
   EXPECT_TRUE(contains(info, "running")) << info;
 }
