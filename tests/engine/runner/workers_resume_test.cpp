@@ -2,14 +2,8 @@
 // runs two workers at once (else 1 vs 2 threads compares a run with itself), and that --resume
 // skips exactly the samples already on disk and flies only the others (else resume re-flies
 // everything and still ends with the right file).
-#include <dirent.h>
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <tbb/info.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -25,8 +19,7 @@
 #include "quadmc/runner/batch.hpp"
 #include "quadmc/runner/study_runner.hpp"
 #include "quadmc/study/study.hpp"
-
-extern char** environ;
+#include "support/process.hpp"
 
 namespace quadmc::runner {
 namespace {
@@ -90,35 +83,12 @@ fs::path scratch_dir(const std::string& name) {
   return d;
 }
 
-pid_t spawn_cli(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> full{QUADMC_CLI};
-  full.insert(full.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : full) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, QUADMC_CLI, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + std::string(QUADMC_CLI));
-  return pid;
+int run_cli(const std::vector<std::string>& args, const fs::path& log,
+            const std::vector<std::string>& env = {}) {
+  return test::wait_for(test::spawn(QUADMC_CLI, args, log, env));
 }
 
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 // 40 samples x 2 variants of 5 s flights: long enough (~0.5 s of CPU) to watch and interrupt.
 fs::path write_study(const fs::path& dir) {
@@ -132,43 +102,24 @@ fs::path write_study(const fs::path& dir) {
   return p;
 }
 
-int thread_count(pid_t pid) {
-  const std::string dir = "/proc/" + std::to_string(pid) + "/task";
-  DIR* d = opendir(dir.c_str());
-  if (!d) return 0;
-  int n = 0;
-  while (const dirent* e = readdir(d))
-    if (e->d_name[0] != '.') ++n;
-  closedir(d);
-  return n;
-}
-
-// The most threads the process had while it ran (polled every millisecond).
-int peak_threads(const std::vector<std::string>& args, const fs::path& log) {
-  const pid_t pid = spawn_cli(args, log);
-  int peak = 0;
-  while (waitpid(pid, nullptr, WNOHANG) == 0) {
-    peak = std::max(peak, thread_count(pid));
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  return peak;
-}
-
-// `--threads 2` must give the process one more worker thread than `--threads 1` (the driver's
-// own threads are the same in both), so a thread count that always resolves to 1 shows here even
-// though both files are identical.
+// `--threads 2` must have two flight tasks flying at once in the process (so a thread count that
+// always resolves to 1 shows here even though both files are identical): every task waits until
+// two are flying (the meet fault), and the run says when they met. With one worker they never
+// would, and the run says so after 60 s.
 TEST(Workers, TheCliStartsTheWorkersItIsAskedFor) {
   const auto d = scratch_dir("threads");
   const auto study = write_study(d).string();
-  const int one = peak_threads(
-      {"run", study, "-o", (d / "t1.h5").string(), "--threads", "1", "--progress", "none"},
-      d / "log");
-  const int two = peak_threads(
-      {"run", study, "-o", (d / "t2.h5").string(), "--threads", "2", "--progress", "none"},
-      d / "log");
-  ASSERT_TRUE(fs::exists(d / "t1.h5") && fs::exists(d / "t2.h5")) << slurp(d / "log");
-  EXPECT_GE(two, one + 1) << "threads seen: " << one << " with --threads 1, " << two
-                          << " with --threads 2";
+  ASSERT_LE(
+      run_cli({"run", study, "-o", (d / "t1.h5").string(), "--threads", "1", "--progress", "none"},
+              d / "log1"),
+      1)
+      << slurp(d / "log1");
+  ASSERT_LE(
+      run_cli({"run", study, "-o", (d / "t2.h5").string(), "--threads", "2", "--progress", "none"},
+              d / "log2", {test::fault("meet-at-start:2")}),
+      1)
+      << slurp(d / "log2");
+  EXPECT_NE(slurp(d / "log2").find("fault: 2 tasks met"), std::string::npos) << slurp(d / "log2");
   const auto a = io::read_results(d / "t1.h5"), b = io::read_results(d / "t2.h5");
   EXPECT_TRUE(io::differences(a, b).empty()) << ::testing::PrintToString(io::differences(a, b));
 }
@@ -185,30 +136,24 @@ std::uint64_t done_samples(const fs::path& partial) {
   }
 }
 
-// Ctrl-C part-way through, then resume through the library: it reports exactly the samples on
+// Ctrl-C part-way through (raised by the run at its 5th flown sample), then resume through the
 // disk as skipped, flies exactly the others, and ends with the uninterrupted run's file.
 TEST(Resume, SkipsExactlyTheSamplesOnDiskAndFliesTheRest) {
   const auto d = scratch_dir("resume");
   const fs::path study = write_study(d);
-  ASSERT_LE(wait_exit(spawn_cli(
-                {"run", study.string(), "-o", (d / "whole.h5").string(), "--progress", "none"},
-                d / "log")),
+  ASSERT_LE(run_cli({"run", study.string(), "-o", (d / "whole.h5").string(), "--progress", "none"},
+                    d / "log"),
             1)
       << slurp(d / "log");
   const fs::path out = d / "r.h5", partial = out.string() + ".partial";
-  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);  // read the partial while the child writes it
-  const pid_t pid = spawn_cli({"run", study.string(), "-o", out.string(), "--threads", "1",
-                               "--progress", "none", "--flush-every", "1"},
-                              d / "log");
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (done_samples(partial) < 5 && std::chrono::steady_clock::now() < deadline &&
-         waitpid(pid, nullptr, WNOHANG) == 0)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  kill(pid, SIGINT);
-  ASSERT_EQ(wait_exit(pid), 130) << "the run finished before it was interrupted\n"
-                                 << slurp(d / "log");
+  ASSERT_EQ(run_cli({"run", study.string(), "-o", out.string(), "--threads", "1", "--progress",
+                     "none", "--flush-every", "1"},
+                    d / "log", {test::fault("sigint-at-sample:5")}),
+            130)
+      << "the run was not interrupted\n"
+      << slurp(d / "log");
   const std::uint64_t done = done_samples(partial);
-  ASSERT_GT(done, 0u);
+  ASSERT_GE(done, 5u);
   ASSERT_LT(done, 40u);
 
   const study::Study s = study::load_study(study);
