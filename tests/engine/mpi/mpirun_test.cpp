@@ -2,13 +2,7 @@
 // container runs as root): the file equals the single-machine file bit for bit (all datasets but
 // wall_time_s), with failing flights, with fewer samples than ranks, and after a rank is killed
 // (then resumed under MPI and on one machine); rank 0 alone reports.
-#include <dirent.h>
-#include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstring>
@@ -19,8 +13,7 @@
 #include <thread>
 
 #include "quadmc/io/results.hpp"
-
-extern char** environ;
+#include "support/process.hpp"
 
 namespace quadmc::mpi {
 namespace {
@@ -35,55 +28,31 @@ fs::path scratch_dir(const std::string& name) {
   return d;
 }
 
-// Starts `program args...` with stdout+stderr appended to `log`; returns its pid.
-pid_t spawn(const std::string& program, const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> full{program};
-  full.insert(full.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : full) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, program.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + program);
-  return pid;
-}
-
-int wait_for(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+using test::slurp;
+using test::spawn;
+using test::wait_for;
 
 // `mpirun -n ranks quadmc run args...`; --oversubscribe: more ranks than this machine's cores.
-pid_t spawn_mpi(int ranks, const std::vector<std::string>& run_args, const fs::path& log) {
+pid_t spawn_mpi(int ranks, const std::vector<std::string>& run_args, const fs::path& log,
+                const std::vector<std::string>& env = {}) {
   std::vector<std::string> args{"--oversubscribe", "-n", std::to_string(ranks)};
   if (geteuid() == 0) args.push_back("--allow-run-as-root");
   args.push_back(QUADMC_CLI);
   args.push_back("run");
   args.insert(args.end(), run_args.begin(), run_args.end());
-  return spawn(QUADMC_MPIEXEC, args, log);
+  return spawn(QUADMC_MPIEXEC, args, log, env);
 }
 
-int run_mpi(int ranks, const std::vector<std::string>& run_args, const fs::path& log) {
-  return wait_for(spawn_mpi(ranks, run_args, log));
+int run_mpi(int ranks, const std::vector<std::string>& run_args, const fs::path& log,
+            const std::vector<std::string>& env = {}) {
+  return wait_for(spawn_mpi(ranks, run_args, log, env));
 }
 
-int run_one(const std::vector<std::string>& run_args, const fs::path& log) {
+int run_one(const std::vector<std::string>& run_args, const fs::path& log,
+            const std::vector<std::string>& env = {}) {
   std::vector<std::string> args{"run"};
   args.insert(args.end(), run_args.begin(), run_args.end());
-  return wait_for(spawn(QUADMC_CLI, args, log));
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream is(p);
-  std::stringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
+  return wait_for(spawn(QUADMC_CLI, args, log, env));
 }
 
 std::size_t count(const std::string& text, const std::string& what) {
@@ -293,73 +262,17 @@ TEST(MpiRun, RanksWithAnotherStudyAreRefused) {
   EXPECT_FALSE(fs::exists(out));
 }
 
-// The pid of rank `rank` among the children of mpirun `parent` (Open MPI puts the rank in each
-// process's environment); -1 while it is not started.
-pid_t rank_pid(pid_t parent, int rank) {
-  const std::string want = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
-  DIR* proc = opendir("/proc");
-  if (!proc) return -1;
-  pid_t found = -1;
-  while (const dirent* e = readdir(proc)) {
-    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
-    if (pid <= 0) continue;
-    const fs::path dir = fs::path("/proc") / e->d_name;
-    std::ifstream status(dir / "status");
-    std::string line;
-    pid_t ppid = -1;
-    while (std::getline(status, line))
-      if (line.rfind("PPid:", 0) == 0) ppid = static_cast<pid_t>(std::atoi(line.c_str() + 5));
-    if (ppid != parent) continue;
-    const std::string env = slurp(dir / "environ");
-    std::size_t p = 0;
-    for (std::size_t q; (q = env.find('\0', p)) != std::string::npos; p = q + 1)
-      if (env.compare(p, q - p, want) == 0) found = pid;
-  }
-  closedir(proc);
-  return found;
-}
-
-// The runs done on rank 0's last progress bar ("[###...] N/M runs") written after `from`.
-std::uint64_t runs_shown(const fs::path& log, std::size_t from) {
-  const std::string text = slurp(log);
-  if (text.size() <= from) return 0;
-  const auto bar = text.rfind("] ");
-  if (bar == std::string::npos || bar < from) return 0;
-  return std::strtoull(text.c_str() + bar + 2, nullptr, 10);
-}
-
-// Starts `mpirun -n ranks quadmc run args`, SIGKILLs its last rank once rank 0's progress bar
-// shows `runs` runs written, and returns mpirun's exit status.
-int run_and_kill_a_rank(int ranks, const std::vector<std::string>& args, std::uint64_t runs,
-                        const fs::path& log) {
-  std::ofstream(log, std::ios::app)
-      << "\n=== " << ranks << " ranks, kill after " << runs << " runs\n";
-  const std::size_t log_start = fs::file_size(log);
-  const pid_t job = spawn_mpi(ranks, args, log);
-  // Wait for written runs rather than a fixed time: MPI start-up varies a lot on a loaded machine.
-  for (int i = 0; i < 2000 && runs_shown(log, log_start) < runs; ++i) {
-    siginfo_t info{};
-    if (waitid(P_PID, static_cast<id_t>(job), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
-        info.si_pid == job)
-      break;  // it ended before
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  pid_t victim = -1;
-  for (int i = 0; i < 100 && victim < 0; ++i) {
-    victim = rank_pid(job, ranks - 1);
-    if (victim < 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  if (victim > 0) kill(victim, SIGKILL);
-  return wait_for(job);
-}
-
-// SIGKILL one worker rank part-way: the job ends (MPI's default), leaving a partial file whose
-// samples are a strict subset (the killed rank's block is lost); --resume completes it to the
-// single-machine bits, on one machine and under MPI.
+// A rank killed part-way (SIGKILL at its own 2nd flown sample, in the middle of a block it was
+// dealt): the job ends (MPI's default), leaving a partial file whose samples are a strict subset
+// (the killed rank's block is lost) and that keeps every sample that was on disk before;
+// --resume completes it to the single-machine bits, on one machine and under MPI. The partial
+// starts with 4 samples committed by a single-machine run killed there, so a kill that comes
+// before rank 0 commits anything still leaves something to keep. Rank 0 flies from the start; a
+// worker is dealt its first block when it says hello, and the dealing (guided, from 7 samples of
+// 36 down) leaves samples for it unless the other two ranks have flown nearly all 36 by then.
 TEST(MpiRun, KilledRankLeavesAPartialThatResumesToTheSameBits) {
   const auto d = scratch_dir("kill");
-  // kill.json with 10 s flights: at 1 s the 160 runs end in ~0.2 s on an idle machine, before the
-  // progress bar shows the runs the kill waits for (seen in CI: the job finished, no partial).
+  // kill.json with 10 s flights: each sample is a few milliseconds of work per rank.
   std::string text = slurp(kData / "kill.json");
   const std::string one_second = "\"duration\": 1.0";
   ASSERT_NE(text.find(one_second), std::string::npos);
@@ -368,17 +281,26 @@ TEST(MpiRun, KilledRankLeavesAPartialThatResumesToTheSameBits) {
   std::ofstream(study) << text;
   ASSERT_EQ(run_one({study, "-o", (d / "ref.h5").string(), "--progress", "none"}, d / "log"), 0)
       << slurp(d / "log");
-  for (const bool resume_under_mpi : {false, true}) {
-    const fs::path out = d / (resume_under_mpi ? "mpi.h5" : "one.h5");
+  for (const int victim : {0, 2}) {
+    SCOPED_TRACE("rank " + std::to_string(victim) + " killed");
+    const bool resume_under_mpi = victim == 2;
+    const fs::path out = d / ("r" + std::to_string(victim) + ".h5");
     const fs::path partial = out.string() + ".partial";
     const std::vector<std::string> args{study,           "-o", out.string(), "--threads", "1",
-                                        "--flush-every", "1",  "--progress", "bar"};
-    const int rc = run_and_kill_a_rank(3, args, 8, d / "log");
+                                        "--flush-every", "1",  "--progress", "none"};
+    ASSERT_EQ(run_one(args, d / "log", {test::fault("kill-at-commit:4")}), 128 + SIGKILL)
+        << slurp(d / "log");
+    const auto before = done_samples(partial);
+    ASSERT_GE(before, 4u);
+    auto resumed = args;
+    resumed.push_back("--resume");
+    const int rc = run_mpi(3, resumed, d / "log",
+                           {test::fault("kill-at-sample:2,rank=" + std::to_string(victim))});
     ASSERT_NE(rc, 0) << slurp(d / "log");
     ASSERT_TRUE(fs::exists(partial)) << "mpirun exit " << rc << "\n" << slurp(d / "log");
     ASSERT_FALSE(fs::exists(out));
     const auto done = done_samples(partial);
-    EXPECT_GT(done, 0u) << slurp(d / "log");
+    EXPECT_GE(done, before) << "the killed job lost samples that were on disk";
     EXPECT_LT(done, 40u) << slurp(d / "log");
     std::vector<std::string> resume{study, "-o", out.string(), "--resume", "--progress", "none"};
     if (resume_under_mpi) {
