@@ -40,3 +40,14 @@ if(TARGET test_mpi)
   target_compile_definitions(test_mpi PRIVATE QUADMC_CLI="$<TARGET_FILE:quadmc>"
                              QUADMC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# Every test executable and what they drive: `cmake --build <tree> --target quadmc_tests` builds
+# what ctest runs and nothing else (no benchmarks; scripts/test --quick).
+add_custom_target(quadmc_tests)
+add_dependencies(quadmc_tests quadmc)
+foreach(dir ${test_dirs})
+  get_filename_component(module ${dir} NAME)
+  if(TARGET test_${module})
+    add_dependencies(quadmc_tests test_${module})
+  endif()
+endforeach()

@@ -113,9 +113,12 @@ const std::string& fresh_csv(const GoldenCase& g) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "results.h5";
-  const std::string cmd = std::string(QUADMC_CLI) + " run '" + g.study.string() + "' -o '" +
-                          out.string() + "' --progress none > '" + (dir / "log").string() +
-                          "' 2>&1";
+  // QUADMC_TEST_CLI: another quadmc build (scripts/test runs these against the link-time optimised
+  // build/release binary too: LTO must not change a bit).
+  const char* other = std::getenv("QUADMC_TEST_CLI");
+  const std::string cli = other && *other ? other : QUADMC_CLI;
+  const std::string cmd = cli + " run '" + g.study.string() + "' -o '" + out.string() +
+                          "' --progress none > '" + (dir / "log").string() + "' 2>&1";
   const int rc = std::system(cmd.c_str());
   EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) <= 1) << cmd << "\n" << slurp(dir / "log");
   std::string csv = fs::exists(out) ? csv_of(io::read_results(out)) : std::string();
