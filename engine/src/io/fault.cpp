@@ -17,6 +17,9 @@ namespace {
 
 enum class Action { kill, sigint, sigterm, sigstop, meet };
 enum class Event { point, sample, commit, start };
+// Names in enum order.
+constexpr const char* kActions[] = {"kill", "sigint", "sigterm", "sigstop", "meet"};
+constexpr const char* kEvents[] = {"point", "sample", "commit", "start"};
 
 struct Spec {
   bool armed = false;
@@ -44,6 +47,15 @@ long number(const std::string& value, const std::string& text, const char* what,
   return n;
 }
 
+// The enum value named `name` in `names` (in enum order).
+template <typename E, std::size_t N>
+E named(const std::string& value, const std::string& name, const char* what,
+        const char* const (&names)[N]) {
+  for (std::size_t i = 0; i < N; ++i)
+    if (name == names[i]) return static_cast<E>(i);
+  refuse(value, std::string("unknown ") + what + " \"" + name + "\"");
+}
+
 Spec parse() {
   Spec s;
   s.trace = std::getenv("QUADMC_FAULT_TRACE") != nullptr;
@@ -60,28 +72,8 @@ Spec parse() {
     refuse(value, "no \"-at-\" and \":\"");
   const std::string action = rest.substr(0, at), event = rest.substr(at + 4, colon - at - 4),
                     arg = rest.substr(colon + 1);
-  if (action == "kill")
-    s.action = Action::kill;
-  else if (action == "sigint")
-    s.action = Action::sigint;
-  else if (action == "sigterm")
-    s.action = Action::sigterm;
-  else if (action == "sigstop")
-    s.action = Action::sigstop;
-  else if (action == "meet")
-    s.action = Action::meet;
-  else
-    refuse(value, "unknown action \"" + action + "\"");
-  if (event == "point")
-    s.event = Event::point;
-  else if (event == "sample")
-    s.event = Event::sample;
-  else if (event == "commit")
-    s.event = Event::commit;
-  else if (event == "start")
-    s.event = Event::start;
-  else
-    refuse(value, "unknown event \"" + event + "\"");
+  s.action = named<Action>(value, action, "action", kActions);
+  s.event = named<Event>(value, event, "event", kEvents);
   if ((s.action == Action::meet) != (s.event == Event::start))
     refuse(value, "meet goes with start, and start with meet only");
   if (s.event == Event::point && !arg.empty() && (arg[0] < '0' || arg[0] > '9'))

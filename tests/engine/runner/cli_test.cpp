@@ -120,11 +120,12 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
   const fs::path partial = out.string() + ".partial";
   std::vector<std::string> args{"run", study,        "-o",   out.string(),    "--threads",
                                 "1",   "--progress", "none", "--flush-every", "2"};
-  // Points are counted in each (resumed) process from its start: point 1 is in the creation of
-  // the partial file; with --flush-every 2 each batch has two points (rows, then done flags), so
-  // point 9 falls between a batch's rows and its flags.
-  const char* schedule[] = {"kill-at-point:1", "kill-at-commit:3", "kill-at-point:9",
-                            "kill-at-commit:10", "kill-at-commit:12"};
+  // Point 1 of a fresh run is the creation of the partial file; "rows of a batch flushed" is
+  // the moment between a batch's rows and its done flags; commits are counted in each (resumed)
+  // process from its start.
+  const char* schedule[] = {"kill-at-point:1", "kill-at-commit:3",
+                            "kill-at-point:rows of a batch flushed", "kill-at-commit:10",
+                            "kill-at-commit:12"};
   int kills_mid_run = 0;
   std::uint64_t last_done = 0;
   for (const char* fault : schedule) {
@@ -137,7 +138,7 @@ TEST(Cli, KilledRunsResumeToTheUninterruptedResult) {
     last_done = done;
     if (done > 0 && done < 40) ++kills_mid_run;
   }
-  EXPECT_GE(last_done, 3u + 10 + 12);
+  EXPECT_GE(last_done, 3u + 10 + 12);  // no resumed run lost what the one before committed
   EXPECT_EQ(kills_mid_run, 4) << "every kill after the first leaves finished samples on disk";
   auto a = args;
   a.push_back("--resume");
