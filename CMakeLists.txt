@@ -52,6 +52,28 @@ option(QUADMC_MPI "Build `quadmc run` for MPI launchers (mpirun, srun)" ${quadmc
 if(QUADMC_MPI AND NOT MPI_CXX_FOUND)
   message(FATAL_ERROR "QUADMC_MPI is ON but no MPI was found (Debian: openmpi-bin libopenmpi-dev)")
 endif()
+# The Python module `quadmc` (engine/python, docs/python.md): on when pybind11 and Python's
+# development files are found. Debian's interpreter, /usr/bin/python3, is the one that sees the
+# python3-* packages. Off in the sanitizer and fuzz builds: an ASan-instrumented module needs
+# the sanitizer runtime preloaded into python3.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+set(quadmc_python_default OFF)
+if(Python3_FOUND AND pybind11_FOUND AND NOT QUADMC_SANITIZE AND NOT QUADMC_FUZZ)
+  set(quadmc_python_default ON)
+endif()
+option(QUADMC_BUILD_PYTHON "Build the Python module quadmc (pybind11)" ${quadmc_python_default})
+if(QUADMC_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "QUADMC_BUILD_PYTHON is ON but pybind11 was not found (Debian: pybind11-dev python3-dev)")
+  endif()
+  # The engine's static libraries go into the module (a shared object) too. No semantic
+  # interposition: calls between the engine's own functions inline as in an executable.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # Git commit for the results files' provenance (OpenMC-style self-describing output).
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
@@ -70,6 +92,7 @@ target_compile_options(quadmc_options INTERFACE -Wall -Wextra -Wpedantic
                        # sqrt becomes one instruction instead of a call kept for errno; every
                        # value stays the same (IEEE sqrt is correctly rounded either way).
                        -fno-math-errno
+                       $<$<BOOL:${QUADMC_BUILD_PYTHON}>:-fno-semantic-interposition>
                        $<$<BOOL:${QUADMC_NATIVE}>:-march=native>)
 if(QUADMC_SANITIZE)
   target_compile_options(quadmc_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
@@ -88,6 +111,9 @@ if(QUADMC_FUZZ)
 endif()
 
 add_subdirectory(engine)
+if(QUADMC_BUILD_PYTHON)
+  add_subdirectory(engine/python)
+endif()
 if(QUADMC_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

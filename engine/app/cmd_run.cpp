@@ -7,13 +7,16 @@
 #include "quadmc/flight/lockstep.hpp"
 
 #include "commands.hpp"
-#include "estimate.hpp"
+#include "quadmc/runner/estimate.hpp"
 #include "quadmc/runner/study_runner.hpp"
 #ifdef QUADMC_WITH_MPI
 #include "quadmc/mpi/mpi_runner.hpp"
 #endif
 
 namespace quadmc::app {
+
+using runner::estimate_resources;
+using runner::judge;
 namespace {
 
 std::atomic<bool> g_interrupted{false};

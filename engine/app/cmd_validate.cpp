@@ -7,10 +7,17 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "estimate.hpp"
+#include "quadmc/runner/estimate.hpp"
 #include "quadmc/study/study.hpp"
 
 namespace quadmc::app {
+
+using runner::Estimate;
+using runner::estimate_resources;
+using runner::estimate_study;
+using runner::human_bytes;
+using runner::human_seconds;
+using runner::judge;
 
 namespace {
 

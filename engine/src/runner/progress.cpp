@@ -36,6 +36,7 @@ std::string Progress::format_duration(double s) {
 }
 
 void Progress::update(std::uint64_t done, std::uint64_t failed) {
+  if (listener_) listener_(done, failed, total_);
   if (mode_ == ProgressMode::none) return;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();
@@ -69,6 +70,7 @@ void Progress::draw(std::uint64_t done, std::uint64_t failed, bool final) {
 }
 
 void Progress::finish(std::uint64_t done, std::uint64_t failed) {
+  if (listener_) listener_(done, failed, total_);
   if (mode_ == ProgressMode::none) return;
   if (mode_ == ProgressMode::bar) draw(done, failed, true);
   const double elapsed =

@@ -259,6 +259,7 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
   bo.interrupt = o.interrupt;
   set_grouping(bo, s, o.interrupt);
   Progress progress(o.progress, todo.size() * s.variants.size(), log);
+  if (o.on_progress) progress.listen(o.on_progress);
   const auto write_failed = [&](const std::exception& e) {
     return std::runtime_error("cannot write results: " + std::string(e.what()) +
                               "\nthe samples finished before this are kept in " + partial.string() +

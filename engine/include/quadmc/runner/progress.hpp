@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <iosfwd>
 #include <string>
 
@@ -17,6 +18,10 @@ class Progress {
   // `total` runs in this batch, `out` usually std::cerr; `automatic` picks bar when `out` is
   // std::cerr and stderr is a terminal.
   Progress(ProgressMode mode, std::uint64_t total, std::ostream& out);
+  // Told (done, failed, total) on every update and at finish, unthrottled, on the thread that
+  // updates (run_batch's writing thread): the Python module's progress callback and Ctrl-C check.
+  using Listener = std::function<void(std::uint64_t, std::uint64_t, std::uint64_t)>;
+  void listen(Listener listener) { listener_ = std::move(listener); }
   void update(std::uint64_t done, std::uint64_t failed);  // rate-limited drawing
   void finish(std::uint64_t done, std::uint64_t failed);  // final state + summary line
 
@@ -28,6 +33,7 @@ class Progress {
   std::uint64_t total_;
   std::ostream& out_;
   std::chrono::steady_clock::time_point start_, last_;
+  Listener listener_;
 };
 
 }  // namespace quadmc::runner

@@ -27,6 +27,9 @@ struct RunOptions {
   double flush_seconds = 5.0;
   const std::atomic<bool>* interrupt = nullptr;
   std::ostream* log = nullptr;  // progress and messages (std::cerr when null)
+  // Told the runs done, failed and to fly on the writing thread about every 0.2 s and at the
+  // end (Progress::listen); it may set `interrupt` to stop the run cleanly.
+  Progress::Listener on_progress;
   // Flies the samples left to do and feeds the file's sink: run_batch on this machine when
   // empty; the MPI coordinator (quadmc/mpi/mpi_runner.hpp) spreads them over ranks instead.
   BatchFunction batch;

@@ -1,4 +1,4 @@
-#include "estimate.hpp"
+#include "quadmc/runner/estimate.hpp"
 
 #include <sys/sysinfo.h>
 
@@ -16,7 +16,7 @@
 #include "quadmc/runner/metrics.hpp"
 #include "quadmc/runner/sample_flight.hpp"
 
-namespace quadmc::app {
+namespace quadmc::runner {
 
 namespace {
 
@@ -31,7 +31,7 @@ constexpr double kThreadEfficiency = 0.98;  // docs/performance.md, 2 threads
 constexpr double kFixedOverhead_s = 0.05;
 constexpr double kTrajectorySecondsPerByte = 0.04e-6;  // 0.04 s per MB of raw trajectory data
 constexpr double kSignalsPerStep = 39;  // TrajectoryRecorder: t + 38 signal components
-constexpr double kReferenceStride = runner::ReferenceTrack::kStride;
+constexpr double kReferenceStride = ReferenceTrack::kStride;
 
 struct StopAt {
   Clock::time_point deadline;
@@ -98,14 +98,14 @@ Estimate estimate_resources(const study::Study& s, unsigned threads) {
   const double steps = cfg.scenario.duration / cfg.integrator.dt + 2;
   const double V = static_cast<double>(s.variants.size());
   const double runs = static_cast<double>(s.run_count());
-  const double columns = static_cast<double>(runner::kMetricCount + s.parameters.size()) + 3;
+  const double columns = static_cast<double>(kMetricCount + s.parameters.size()) + 3;
   const double kept = static_cast<double>(s.outputs.trajectory_samples.size());
   const double traj_per_sample =
       V * (steps / s.outputs.trajectory_decimation + 2) * kSignalsPerStep * sizeof(double);
   // Per thread: the references' tracks of the samples it flies at once (samples_per_batch), with
   // the wind path and turbulence draws their batches share (flight/lockstep), and one sample's
   // trajectories; plus the whole table.
-  const double group = static_cast<double>(runner::samples_per_batch(s, flight::simd_level()));
+  const double group = static_cast<double>(samples_per_batch(s, flight::simd_level()));
   const double per_step = kReferenceStride + flight::kSharedPathPerStep +
                           (cfg.wind.turbulence.enabled ? model::turbulence::kNormalsPerStep : 0);
   e.memory_bytes =
@@ -150,7 +150,7 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
   const std::uint64_t n = s.sample_count();
   for (std::uint64_t k : {n / 2, n - 1})
     if (std::find(picks.begin(), picks.end(), k) == picks.end()) picks.push_back(k);
-  const std::size_t group = runner::samples_per_batch(s, flight::simd_level());
+  const std::size_t group = samples_per_batch(s, flight::simd_level());
   std::vector<std::uint64_t> flown;
   while (flown.size() < picks.size() || flown.size() % group != 0)
     flown.push_back(picks[flown.size() % picks.size()]);
@@ -168,12 +168,12 @@ Estimate estimate_study(const study::Study& s, unsigned threads, double budget_s
     study::Study t = s;
     t.base_json["scenario"]["duration"] = steps_cut * full.integrator.dt;
     t.outputs.trajectory_samples.clear();
-    runner::SampleOptions so;
+    SampleOptions so;
     // Bounded even if the rate probe misjudged; a lockstep batch flies its runs in one span.
     so.run_time_limit_s = 4 * per_flight * flight::lockstep_lanes(full, flight::simd_level()) + 0.5;
-    const std::vector<runner::SampleOptions> o(flown.size(), so);
-    runner::SampleScratch scratch;
-    const auto rows = runner::fly_samples(t, flown, o, scratch);
+    const std::vector<SampleOptions> o(flown.size(), so);
+    SampleScratch scratch;
+    const auto rows = fly_samples(t, flown, o, scratch);
     for (const auto& r : rows) {
       if (!r) continue;
       for (const auto& run : r->runs) {
@@ -224,4 +224,4 @@ ResourceVerdict judge(const study::Study& s, const Estimate& e, bool allow_large
   return v;
 }
 
-}  // namespace quadmc::app
+}  // namespace quadmc::runner

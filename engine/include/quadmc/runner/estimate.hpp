@@ -1,6 +1,7 @@
 #pragma once
-// What a study will cost on this machine, before it runs: wall time from a few short timed
-// flights through the runner's own sample path, memory and disk from the study's counts.
+// What a study will cost on this machine, before it runs (`quadmc validate`, `quadmc run` and the
+// Python module share it): wall time from a few short timed flights through the runner's own
+// sample path, memory and disk from the study's counts.
 // Bounded in time whatever the study (a tiny dt cannot hang validate).
 
 #include <string>
@@ -8,7 +9,7 @@
 
 #include "quadmc/study/study.hpp"
 
-namespace quadmc::app {
+namespace quadmc::runner {
 
 struct Estimate {
   double per_run_s = 0;  // mean wall time of one run at full duration, one thread
@@ -40,4 +41,4 @@ ResourceVerdict judge(const study::Study& s, const Estimate& e, bool allow_large
 std::string human_seconds(double s);
 std::string human_bytes(double b);
 
-}  // namespace quadmc::app
+}  // namespace quadmc::runner
