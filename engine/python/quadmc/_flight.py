@@ -210,5 +210,5 @@ def fly(config: Union[Config, Mapping[str, Any], "Study", None] = None, factors:
     study = Study.from_dict(one_flight_study(config, f, ref, seed, sample,
                                              float(run_time_limit_s)), allow_large=True)
     flight = fly_study(study, sample, "flown" if f != ref else "reference", decimation)
-    flight.variant = "+".join(k for k, v in f.items() if v) or "simplified"
+    flight.variant = "+".join(n for n in _core.factor_names if f[n]) or "simplified"
     return flight

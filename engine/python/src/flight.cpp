@@ -5,6 +5,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <chrono>
 #include <memory>
 #include <optional>
 
@@ -28,12 +30,9 @@ py::array adopt(std::vector<double>&& data, std::size_t width) {
                              owned->data(), owner);
 }
 
-py::list fly_sample(const study::Study& s, std::uint64_t sample,
-                    const std::optional<std::vector<std::string>>& variants, int decimation) {
-  if (sample >= s.sample_count())
-    throw py::index_error("sample " + std::to_string(sample) + " is not in the study (it has " +
-                          std::to_string(s.sample_count()) + " samples)");
-  if (decimation < 1) throw py::value_error("decimation must be >= 1");
+runner::SampleOptions rerun_options(const study::Study& s,
+                                    const std::optional<std::vector<std::string>>& variants,
+                                    int decimation) {
   runner::SampleOptions so;
   so.keep_trajectories = true;
   so.decimation = decimation;
@@ -43,6 +42,35 @@ py::list fly_sample(const study::Study& s, std::uint64_t sample,
     so.variants.assign(s.variants.size(), false);
     for (const auto& v : *variants) so.variants.at(s.variant_index(v)) = true;
   }
+  return so;
+}
+
+// The C++ side alone, for the benchmark of docs/python.md: seconds of the fastest of `repeats`
+// runner::fly_sample calls (trajectories recorded), no Python object made.
+double fly_seconds(const study::Study& s, std::uint64_t sample,
+                   const std::optional<std::vector<std::string>>& variants, int decimation,
+                   int repeats) {
+  const auto so = rerun_options(s, variants, decimation);
+  py::gil_scoped_release nogil;
+  double best = 1e300;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    runner::SampleScratch scratch;
+    const auto rows = runner::fly_sample(s, sample, so, scratch);
+    const auto t1 = std::chrono::steady_clock::now();
+    if (!rows) throw std::runtime_error("the flight was interrupted");
+    best = std::min(best, std::chrono::duration<double>(t1 - t0).count());
+  }
+  return best;
+}
+
+py::list fly_sample(const study::Study& s, std::uint64_t sample,
+                    const std::optional<std::vector<std::string>>& variants, int decimation) {
+  if (sample >= s.sample_count())
+    throw py::index_error("sample " + std::to_string(sample) + " is not in the study (it has " +
+                          std::to_string(s.sample_count()) + " samples)");
+  if (decimation < 1) throw py::value_error("decimation must be >= 1");
+  const auto so = rerun_options(s, variants, decimation);
   std::optional<io::SampleRows> rows;
   {
     py::gil_scoped_release nogil;
@@ -87,6 +115,9 @@ void bind_flight(py::module_& m) {
   m.def("fly_sample", &fly_sample, py::arg("study"), py::arg("sample"),
         py::arg("variants") = py::none(), py::arg("decimation") = 1,
         "Fly one sample of a study as `quadmc rerun` does; one dict per variant asked for.");
+  m.def("_fly_seconds", &fly_seconds, py::arg("study"), py::arg("sample"), py::arg("variants"),
+        py::arg("decimation"), py::arg("repeats"),
+        "Benchmark: the fastest of `repeats` C++ flights of fly_sample, in seconds.");
 }
 
 }  // namespace quadmc::python
