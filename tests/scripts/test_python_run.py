@@ -87,6 +87,14 @@ def test_keyboard_interrupt_then_resume(tmp_path):
     interrupted_then_resumed(tmp_path, KeyboardInterrupt, interrupt)
 
 
+def test_sigint_then_resume(tmp_path):
+    import signal
+
+    def interrupt():
+        os.kill(os.getpid(), signal.SIGINT)  # a real Ctrl-C's signal, sent at a known point
+    interrupted_then_resumed(tmp_path, KeyboardInterrupt, interrupt)
+
+
 def test_keyboard_interrupt_raised_in_callback_then_resume(tmp_path):
     def interrupt():
         raise KeyboardInterrupt
