@@ -6,7 +6,7 @@ import warnings
 from typing import Any, Callable, List, Optional, Union
 
 from . import _core
-from ._study import Study, StudySource, as_study
+from ._study import StudySource, as_study
 
 __all__ = ["RunReport", "run", "read", "compare"]
 

@@ -32,17 +32,7 @@ py::dict run(const study::Study& s, const RunArgs& a, const py::object& callback
   std::atomic<bool> stop{false};
   std::optional<py::error_already_set> error;
   std::ostringstream log;
-  runner::RunOptions o;
-  o.output = a.output;
-  o.threads = a.threads;
-  o.resume = a.resume;
-  o.force = a.force;
-  o.shard = runner::parse_shard(a.shard);
-  o.progress = runner::ProgressMode::none;
-  o.flush_samples = a.flush_every;
-  o.interrupt = &stop;
-  o.log = &log;
-  o.on_progress = [&](std::uint64_t done, std::uint64_t failed, std::uint64_t total) {
+  const auto listen = [&](std::uint64_t done, std::uint64_t failed, std::uint64_t total) {
     if (stop.load()) return;
     py::gil_scoped_acquire gil;
     try {
@@ -53,6 +43,18 @@ py::dict run(const study::Study& s, const RunArgs& a, const py::object& callback
       stop = true;
     }
   };
+  // Assigned field by field: a field added to RunOptions keeps its default here.
+  runner::RunOptions o;
+  o.output = a.output;
+  o.shard = runner::parse_shard(a.shard);
+  o.threads = a.threads;
+  o.resume = a.resume;
+  o.force = a.force;
+  o.progress = runner::ProgressMode::none;
+  o.flush_samples = a.flush_every;
+  o.interrupt = &stop;
+  o.log = &log;
+  o.on_progress = listen;
   runner::RunReport r;
   {
     py::gil_scoped_release nogil;
