@@ -25,6 +25,8 @@ def cli_file(tmp_path_factory):
 
 
 def test_run_equals_cli(tmp_path, cli_file):
+    # The file records the build's commit: the CLI and the module must come from one build.
+    assert quadmc.git_commit in cli("version").stdout, "rebuild quadmc and quadmc_python together"
     r = quadmc.run(quadmc.Study.load(SMOKE), tmp_path / "py.h5", threads=2)
     assert r.complete and r.samples_total == 2 and r.runs_failed == 0
     assert quadmc.compare(cli_file, tmp_path / "py.h5") == []
