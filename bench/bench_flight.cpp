@@ -1,8 +1,9 @@
 // quadmc_bench: flights/s and RK4 steps/s of the paper scenario (25 s, full model: gyro,
-// centripetal, drag, wind; BLDC motors; dt = 1 ms) end to end -- flight::fly with the runner's
-// metrics observer, as `quadmc run` flies each variant -- on 1 thread and on all threads, and the
-// ratio to a minimal hand-written loop of the same equations timed in the same run; and the
-// lockstep path (flight::fly_lockstep) on 1 thread at every instruction set the CPU runs, and
+// centripetal, drag, wind; BLDC motors; dt = 1 ms) end to end -- flight::fly, the kernel at width
+// 1 (the scalar path, as `quadmc rerun` flies), with the runner's metrics observer -- on 1 thread
+// and on all threads, and the ratio to a minimal hand-written loop of the same equations timed in
+// the same run; the kernel at the wider widths (flight::fly_lockstep) on 1 thread at every
+// instruction set the CPU runs, and
 // samples of 2 runs flown a batch each against sharing batches. Medians
 // of several repetitions. Not a test: numbers go to docs/performance.md.
 //   quadmc_bench [--reps N] [--flights N] [--threads N] [--turbulence]
@@ -246,13 +247,13 @@ int main(int argc, char** argv) {
   std::printf("hand-written loop (1 thread):  %12.0f RK4 steps/s   (checksum %.3g)\n", hand_rate,
               checksum);
   std::printf(
-      "engine, 1 thread:              %12.0f RK4 steps/s  %8.2f flights/s  ratio to hand "
+      "kernel x1 (scalar), 1 thread:  %12.0f RK4 steps/s  %8.2f flights/s  ratio to hand "
       "loop %.2f\n",
       one.steps_per_s, one.flights_per_s, one.steps_per_s / hand_rate);
   for (const Lockstep& l : lockstep)
     std::printf(
-        "lockstep %-6s x%d, 1 thread:  %12.0f RK4 steps/s  %8.2f flights/s  ratio to hand "
-        "loop %.2f, to the scalar engine %.2f\n",
+        "kernel %-6s x%d, 1 thread:    %12.0f RK4 steps/s  %8.2f flights/s  ratio to hand "
+        "loop %.2f, to width 1 %.2f\n",
         flight::simd_name(l.level), flight::simd_lanes(l.level), l.rate.steps_per_s,
         l.rate.flights_per_s, l.rate.steps_per_s / hand_rate, l.rate.steps_per_s / one.steps_per_s);
   if (!lockstep.empty())

@@ -29,14 +29,15 @@ quadmc_module(random LIBS)
 target_include_directories(quadmc_random SYSTEM INTERFACE ${RANDOM123_INCLUDE_DIR})
 quadmc_module(config DEPS quadmc::random LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 quadmc_module(model DEPS quadmc::config)
+# The model's lanes (src/model/lanes/kernel.inl: the right-hand side, its step and the Dryden
+# filter) once per instruction set, chosen at run time (docs/architecture.md). No -mfma:
+# -ffp-contract=off (quadmc_options) keeps every product and sum separately rounded, so every
+# width computes the same bits.
+set_source_files_properties(src/model/lanes/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+set_source_files_properties(src/model/lanes/kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                            "-mavx512f;-mprefer-vector-width=512")
 quadmc_module(control DEPS quadmc::model)
 quadmc_module(flight DEPS quadmc::control)
-# The lockstep kernel (src/flight/lockstep/kernel.inl) once per instruction set, chosen at run time
-# (docs/performance.md). No -mfma: -ffp-contract=off (quadmc_options) keeps every product and sum
-# separately rounded, so every width computes the same bits.
-set_source_files_properties(src/flight/lockstep/kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
-set_source_files_properties(src/flight/lockstep/kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                            "-mavx512f;-mprefer-vector-width=512")
 quadmc_module(study DEPS quadmc::flight)
 quadmc_module(io DEPS quadmc::study LIBS HDF5::HDF5)
 quadmc_module(runner DEPS quadmc::io LIBS TBB::tbb)

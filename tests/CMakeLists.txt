@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# What tests share beyond the tolerances: the independent reference model (tests/support).
+file(GLOB support_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(quadmc_test_support STATIC ${support_srcs})
+target_include_directories(quadmc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadmc_test_support PUBLIC quadmc::model PRIVATE quadmc_options)
+
 # One test executable per folder under tests/engine (mirroring engine/src/<module>), so a module's
 # tests build and link against that module only. Each test is labelled with its module
 # (ctest -L model). (gtest_discover_tests cannot carry a list of labels.)
@@ -20,7 +26,8 @@ foreach(dir ${test_dirs})
   set(target test_${module})
   add_executable(${target} ${srcs})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE quadmc::${module} GTest::gtest_main GTest::gmock quadmc_options)
+  target_link_libraries(${target} PRIVATE quadmc::${module} quadmc_test_support GTest::gtest_main
+                        GTest::gmock quadmc_options)
   target_compile_definitions(${target} PRIVATE
     QUADMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     QUADMC_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -42,6 +42,13 @@ int run(const RunArgs& a, const std::string& command_line) {
     std::cerr << "quadmc run: " << a.study << " is not a valid study:\n" << e.what() << "\n";
     return kExitBadInput;
   }
+  runner::RunOptions o;
+  try {
+    o.simd = flight::choose_simd(a.simd);  // a bad --simd or QUADMC_SIMD, before anything flies
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "quadmc run: --simd: " << e.what() << "\n";
+    return kExitBadInput;
+  }
   // Study warnings and the resource check of `validate` (estimate.hpp), before anything flies.
   for (const auto& w : s.warnings)
     std::cerr << "warning: " << w.pointer << ": " << w.message << "\n";
@@ -57,14 +64,6 @@ int run(const RunArgs& a, const std::string& command_line) {
       return kExitBadInput;
     }
   }
-  try {
-    if (!a.simd.empty()) flight::set_simd_level(flight::parse_simd(a.simd));
-    (void)flight::simd_level();  // a bad QUADMC_SIMD is refused here, before anything flies
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "quadmc run: --simd: " << e.what() << "\n";
-    return kExitBadInput;
-  }
-  runner::RunOptions o;
   o.output = a.output;
   o.threads = a.threads;
   o.resume = a.resume;

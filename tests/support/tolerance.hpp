@@ -47,6 +47,13 @@ inline constexpr double kTrapezoidDecay = 1e-5;
 // Same physics by two formulations (body vs inertial frame, matrix inverses of inertia with
 // condition ~2): round-off of O(100) intermediate terms, relative to the largest term.
 inline constexpr double kIndependentFormulation = 1e-11;
+
+// The production right-hand side (the kernel at width 1) against the independent reference model
+// (tests/support/reference_model.hpp), each block's largest difference over (1 + its largest
+// magnitude): the two associate and divide differently (reciprocals, std::pow against model::pow,
+// Eigen's quaternion product) and cancel large motor terms (k_M/R (u0 - k_e w) of order 1e4).
+// Measured: 1.0e-15 on rhs_test's random states (every configuration there); the margin 10x.
+inline constexpr double kReferenceModel = 1e-14;
 // Quantities integrated over many steps where RK4 is exact (free fall) or the state is an exact
 // equilibrium (hover): round-off accumulated over ~1e4 steps, in metres or m/s.
 inline constexpr double kAccumulatedRoundOff = 1e-9;

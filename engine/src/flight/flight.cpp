@@ -1,20 +1,15 @@
 #include "quadmc/flight/flight.hpp"
 
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "quadmc/control/controller.hpp"
-#include "quadmc/flight/divergence.hpp"
-#include "quadmc/flight/ground.hpp"
+#include "quadmc/flight/lockstep.hpp"
 #include "quadmc/flight/scenario.hpp"
 #include "quadmc/model/dynamics.hpp"
-#include "quadmc/model/motor.hpp"
 #include "quadmc/model/rotation.hpp"
-#include "quadmc/model/step.hpp"
-#include "quadmc/model/turbulence.hpp"
 #include "quadmc/model/wind.hpp"
 #include "sample.hpp"
 
@@ -35,11 +30,6 @@ void require_step(const FlightConfig& cfg) {
     throw std::invalid_argument("integrator.dt = " + std::to_string(cfg.integrator.dt) +
                                 " must be positive");
   }
-}
-
-std::string failure_message(const Verdict& v, double t) {
-  return std::string(v.what) + " = " + std::to_string(v.value) + " at t = " + std::to_string(t) +
-         " s";
 }
 
 }  // namespace
@@ -108,111 +98,10 @@ long scenario_steps(const FlightConfig& cfg) {
                        "scenario.duration / integrator.dt");
 }
 
-Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* turbulence,
+Outcome fly(const FlightConfig& cfg, const Factors& factors, const random::Stream* turbulence,
             std::span<Observer* const> observers, const Limits& limits) {
-  Outcome outcome;
-  double t = 0.0;
-  try {
-    const control::Gains gains = control::resolve_gains(cfg.controller, cfg.vehicle);
-    const long ratio = control_ratio(cfg);
-    const long n_steps = scenario_steps(cfg);
-    const double dt = cfg.integrator.dt;
-    const bool turbulent = cfg.wind.turbulence.enabled;
-    if (turbulent && turbulence == nullptr) {
-      throw std::invalid_argument("wind.turbulence.enabled but no turbulence stream was given");
-    }
-
-    const model::Plant plant(cfg);
-    bool with_wind = false;
-    for (const Observer* o : observers) with_wind = with_wind || o->reads_wind();
-
-    model::StateVector x = model::initial_state();
-    Eigen::Matrix3d R = model::rotation_of(x);  // kept in step with x's attitude
-    model::Inputs u;
-    control::ControllerState cs;
-    GroundState ground;
-    ground.rest_pose = x;
-    model::turbulence::State ts;
-    model::turbulence::AltitudeScales altitude_scales;
-    if (turbulent) ts = model::turbulence::stationary_start(*turbulence);
-
-    StepSample sample;
-    if (!observers.empty()) {
-      detail::fill_sample(sample, plant, with_wind, t, x, R, u, desired_velocity(cfg.scenario, t));
-      for (Observer* o : observers) o->on_start(sample);
-    }
-
-    for (long n = 0; n < n_steps; ++n) {
-      t = static_cast<double>(n) * dt;
-      if (n % ratio == 0) {
-        const control::Update up =
-            control::update(gains, cs, detail::measure(x, R), reference(cfg.scenario, t), t);
-        cs = up.state;
-        u.rotor_speed_cmd = up.rotor_speed_cmd;
-        model::follow_command(cfg.motor, u.rotor_speed_cmd, x);
-      }
-      if (turbulent) {
-        // Held over the step; the same draws in every variant (see flight.hpp).
-        const double y = x[model::idx::position + 1];
-        const Eigen::Vector3d v_rel = R * model::velocity_body(x) - plant.wind.at(t, y);
-        const model::turbulence::Scales sc =
-            model::turbulence::scales(cfg.wind.turbulence, y, v_rel.norm(), altitude_scales);
-        ts = model::turbulence::step(ts, sc, dt, *turbulence);
-        u.turbulence = model::turbulence::inertial(ts, sc, plant.wind.direction());
-      }
-
-      x = model::step(plant, factors, t, x, u, dt);
-      t = static_cast<double>(n + 1) * dt;
-      outcome.steps = n + 1;
-
-      const Contact contact = apply_ground_contact(ground, x);
-      R = model::rotation_of(x);
-      Verdict verdict = check_divergence(x, R, limits);
-      if (verdict.status == Status::ok && contact == Contact::touched_down) {
-        verdict = {Status::crashed, "altitude after lift-off [m]", x[model::idx::position + 1]};
-      }
-
-      if (!observers.empty()) {
-        detail::fill_sample(sample, plant, with_wind, t, x, R, u,
-                            desired_velocity(cfg.scenario, t));
-        for (Observer* o : observers) o->on_step(sample);
-      }
-      if (verdict.status != Status::ok) {
-        outcome.status = verdict.status;
-        outcome.message = failure_message(verdict, t);
-        break;
-      }
-      if (limits.should_stop && limits.check_every > 0 && (n + 1) % limits.check_every == 0 &&
-          limits.should_stop(limits.stop_ctx)) {
-        outcome.status = Status::timeout;
-        outcome.message = "stopped by the caller's limit at t = " + std::to_string(t) + " s";
-        break;
-      }
-    }
-    // A vehicle still resting on the ground at the end flew nothing: not "ok".
-    if (outcome.status == Status::ok && ground.on_ground) {
-      outcome.status = Status::grounded;
-      outcome.message =
-          "never left the ground in " + std::to_string(t) + " s (thrust never exceeded the weight)";
-    }
-  } catch (const std::exception& e) {
-    outcome.status = Status::error;
-    outcome.message = std::string(e.what()) + " (at t = " + std::to_string(t) + " s)";
-  } catch (...) {
-    outcome.status = Status::error;
-    outcome.message = "unknown exception (at t = " + std::to_string(t) + " s)";
-  }
-  outcome.end_time = t;
-  try {
-    for (Observer* o : observers) o->on_finish(outcome);
-  } catch (const std::exception& e) {
-    outcome.status = Status::error;
-    outcome.message = std::string("observer on_finish: ") + e.what();
-  } catch (...) {
-    outcome.status = Status::error;
-    outcome.message = "observer on_finish: unknown exception";
-  }
-  return outcome;
+  const LockstepRun run{factors, observers, limits};
+  return fly_lockstep(cfg, std::span<const LockstepRun>(&run, 1), turbulence, Simd::scalar, 1)[0];
 }
 
 }  // namespace quadmc::flight

@@ -17,10 +17,4 @@ void hold_on_ground(const GroundState& g, model::StateVector& x) {
   x.head<model::idx::rotor_speed>() = g.rest_pose.head<model::idx::rotor_speed>();
 }
 
-Contact apply_ground_contact(GroundState& g, model::StateVector& x) {
-  const Contact c = ground_contact(g, x[model::idx::position + 1]);
-  if (c == Contact::on_ground) hold_on_ground(g, x);
-  return c;
-}
-
 }  // namespace quadmc::flight

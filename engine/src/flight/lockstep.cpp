@@ -4,8 +4,6 @@
 #include <string>
 
 #include "lockstep/batch.hpp"
-#include "lockstep/consts.hpp"
-#include "lockstep/kernel.hpp"
 
 namespace quadmc::flight {
 namespace {
@@ -24,13 +22,15 @@ void finish(const LockstepRun& run, Outcome& o) {
   }
 }
 
-// One group's runs one by one on the scalar path, each with a fresh copy of its stream.
-void fly_one_by_one(const LockstepGroup& g, Outcome* out) {
-  for (std::size_t i = 0; i < g.runs.size(); ++i) {
-    random::Stream rng =
-        g.turbulence ? *g.turbulence : random::Stream(0, 0, random::Purpose::turbulence);
-    out[i] = fly(*g.cfg, g.runs[i].factors, g.turbulence ? &rng : nullptr, g.runs[i].observers,
-                 g.runs[i].limits);
+// A group that cannot be batched (the scalar level, dopri5): each run a batch of its own at
+// width 1, the scalar path. The first run's batch keeps the group's per-step values (its draws,
+// gusts and desired velocities) for the others, as for a group that spans several batches.
+void fly_one_by_one(lockstep::GroupPlan& p) {
+  p.shared = p.group->runs.size() > 1;
+  for (std::size_t i = 0; i < p.group->runs.size(); ++i) {
+    const lockstep::LaneRun run{&p, i};
+    lockstep::fly_batch(std::span<const lockstep::LaneRun>(&run, 1), lockstep::scalar_kernel(), 1);
+    finish(p.group->runs[i], p.out[i]);
   }
 }
 
@@ -49,18 +49,14 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
   const int B = lanes > 0 ? lanes : simd_lanes(simd);
   const lockstep::Kernel kernel = simd == Simd::scalar || !simd_supported(simd)
                                       ? lockstep::Kernel{}
-                                      : lockstep::kernel(simd, B);
+                                      : lockstep::kernel_of(simd, B);
 
-  // Every group either flown one by one, failed, or planned and its runs laid out as slots.
+  // Every group either flown one by one, failed, or planned and its runs laid out in lanes.
   std::vector<lockstep::GroupPlan> plans(groups.size());
-  std::vector<lockstep::Slot> slots;
+  std::vector<lockstep::LaneRun> slots;
   for (std::size_t g = 0; g < groups.size(); ++g) {
     Outcome* o = out[g].data();
     const std::span<const LockstepRun> runs = groups[g].runs;
-    if (lockstep_lanes(*groups[g].cfg, simd) <= 1) {  // every kernel level has 2 lanes or more
-      fly_one_by_one(groups[g], o);
-      continue;
-    }
     const auto fail_all = [&](const std::string& why) {
       for (std::size_t i = 0; i < runs.size(); ++i) {
         o[i].status = Status::error;
@@ -68,16 +64,20 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
         finish(runs[i], o[i]);
       }
     };
-    if (kernel.step == nullptr) {
-      fail_all("lockstep: no kernel of " + std::to_string(B) + " lanes (1, 2, 4 or 8)");
-      continue;
-    }
     lockstep::GroupPlan& p = plans[g];
     p.group = &groups[g];
     p.out = o;
     lockstep::plan_group(p);
     if (!p.error.empty()) {
       fail_all(p.error);
+      continue;
+    }
+    if (lockstep_lanes(*groups[g].cfg, simd) <= 1) {  // every kernel level has 2 lanes or more
+      fly_one_by_one(p);
+      continue;
+    }
+    if (kernel.step == nullptr) {
+      fail_all("lockstep: no kernel of " + std::to_string(B) + " lanes (1, 2, 4 or 8)");
       continue;
     }
     for (std::size_t i = 0; i < runs.size(); ++i) slots.push_back({&p, i});
@@ -97,7 +97,7 @@ std::vector<std::vector<Outcome>> fly_lockstep(std::span<const LockstepGroup> gr
   }
   std::size_t first = 0;
   for (const std::size_t end : ends) {
-    const std::span<const lockstep::Slot> batch(slots.data() + first, end - first);
+    const std::span<const lockstep::LaneRun> batch(slots.data() + first, end - first);
     lockstep::fly_batch(batch, kernel, B);
     for (const auto& s : batch) finish(s.plan->group->runs[s.run], s.plan->out[s.run]);
     first = end;

@@ -1,7 +1,6 @@
 #pragma once
-// What the scalar flight loop (flight.cpp) and the lockstep one (lockstep.cpp) share: the
-// controller's measurement and the observers' per-step sample, from one run's state. Internal to
-// the flight module.
+// The controller's measurement and the observers' per-step sample from one run's state, for the
+// flight loop (lockstep/batch.cpp). Internal to the flight module.
 
 #include <Eigen/Core>
 
@@ -20,7 +19,7 @@ control::Measurement measure(const model::StateVector& x, const Eigen::Matrix3d&
 
 // Fill the sample at (t, x) with the held inputs u: every field, the wind only if asked for.
 // R is the rotation of x; s.state points to x; `desired` is desired_velocity(scenario, t) (the
-// lockstep loop works it out once for all its runs).
+// loop works it out once per group of runs).
 void fill_sample(StepSample& s, const model::Plant& plant, bool with_wind, double t,
                  const model::StateVector& x, const Eigen::Matrix3d& R, const model::Inputs& u,
                  const Eigen::Vector3d& desired);

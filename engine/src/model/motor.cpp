@@ -1,10 +1,13 @@
 #include "quadmc/model/motor.hpp"
 
+#include "lanes/consts.hpp"
+#include "lanes/scalar.hpp"
+
 #include <algorithm>
 #include <cmath>
 
-// A division by a configuration constant is a product with its reciprocal (numerics 5): the
-// lockstep kernel works the reciprocals out once per flight and gets the same bits.
+// The motor laws themselves are the kernel's (lanes/rhs.inl, motor); these are their width-1
+// entries and the steady-state relations the controller and the checks use.
 
 namespace quadmc::model {
 
@@ -28,36 +31,26 @@ double speed_loop_pole(const Motor& m, const Vehicle& v, double w) {
          (v.rotor_inertia + kr * m.speed_kd);
 }
 
-MotorPoint motor_at_voltage(const Motor& m, const Vehicle& v, double w, double U) {
+MotorPoint motor_point(const Motor& m, const Vehicle& v, double w, double w_cmd) {
+  lanes::Consts k{};
+  lanes::set_motor_lane(k, 0, m, v);
   MotorPoint p;
-  p.voltage = std::clamp(U, 0.0, m.voltage_max);
-  p.saturated = p.voltage != U;
-  p.current = (p.voltage - m.back_emf * w) * (1.0 / m.resistance);
-  // Drag torque opposes the spin; w|w| keeps the sign right for an RK stage slightly below 0.
-  p.accel = (m.torque_constant * p.current - v.drag_torque_coeff * w * std::abs(w)) *
-            (1.0 / v.rotor_inertia);
+  double saturated = 0.0;
+  lanes::scalar_kernel().motors(k, {&w, &w_cmd, &p.voltage, &p.current, &p.accel, &saturated});
+  p.saturated = saturated != 0.0;
   return p;
 }
 
 MotorPoint bldc(const Motor& m, const Vehicle& v, double w, double w_cmd) {
-  const double kr = m.torque_constant / m.resistance;
-  const double ff = m.speed_feedforward ? steady_state_voltage(m, v, w_cmd) : 0.0;
-  const double u0 = ff + m.speed_kp * (w_cmd - w);  // voltage before the derivative term
-  // Unsaturated: U = u0 - kd w_dot and J_r w_dot = kr (U - k_e w) - d w|w|, solved for w_dot
-  // (the D term acts as extra inertia kr kd).
-  const double drag = v.drag_torque_coeff * w * std::abs(w);
-  const double w_dot =
-      (kr * (u0 - m.back_emf * w) - drag) * (1.0 / (v.rotor_inertia + kr * m.speed_kd));
-  const double U = u0 - m.speed_kd * w_dot;
-  if (U >= 0.0 && U <= m.voltage_max) {
-    return MotorPoint{U, (U - m.back_emf * w) * (1.0 / m.resistance), w_dot, false};
-  }
-  return motor_at_voltage(m, v, w, U);
+  Motor bldc_motor = m;
+  bldc_motor.model = MotorModel::bldc;
+  return motor_point(bldc_motor, v, w, w_cmd);
 }
 
 MotorPoint ideal(const Motor& m, const Vehicle& v, double w) {
-  return MotorPoint{steady_state_voltage(m, v, w),
-                    v.drag_torque_coeff * w * w * (1.0 / m.torque_constant), 0.0, false};
+  Motor ideal_motor = m;
+  ideal_motor.model = MotorModel::ideal;
+  return motor_point(ideal_motor, v, w, w);
 }
 
 void follow_command(const Motor& m, const RotorArray& cmd, StateVector& x) {

@@ -1,9 +1,8 @@
+// model::step: the kernel's step at width 1 (RK4), or dopri5 over its right-hand side.
 #include "quadmc/model/step.hpp"
 
-#include <algorithm>
-
-#include "quadmc/model/integrator.hpp"
-#include "quadmc/model/rotation.hpp"
+#include "lanes/consts.hpp"
+#include "lanes/scalar.hpp"
 
 namespace quadmc::model {
 
@@ -15,19 +14,24 @@ StateVector step(const FlightConfig& cfg, const Factors& f, double t, const Stat
 StateVector step(const Plant& p, const Factors& f, double t, const StateVector& x, const Inputs& u,
                  double dt) {
   const FlightConfig& cfg = p.cfg;
-  const auto rhs = [&](double tt, const StateVector& xx) { return derivative(p, f, tt, xx, u); };
-  StateVector xn;
+  const lanes::Kernel& kernel = lanes::scalar_kernel();
+  lanes::Consts k{};
+  lanes::set_lane(k, 0, cfg, p);
+  double factors[lanes::kFactorCount];
+  lanes::set_factors(factors, 0, 1, f);
+  StateVector xn = x;
+  double rotation[9], euler[3], motor[8], fine, velocity[3], profile;
+  const double limit_sq[3] = {0.0, 0.0, 0.0};
+  const double gust[3] = {p.wind.gust_speed(t), p.wind.gust_speed(t + 0.5 * dt),
+                          p.wind.gust_speed(t + dt)};
+  kernel.profile(k, &x[idx::position + 1], &profile);
+  const lanes::StepIO io{
+      xn.data(),           rotation, euler,    motor, &fine, limit_sq, u.rotor_speed_cmd.data(),
+      u.turbulence.data(), factors,  &profile, gust,  t,     dt,       velocity};
   if (cfg.integrator.kind == IntegratorKind::dopri5) {
-    Dopri5Options opt;
-    opt.rel_tol = cfg.integrator.rel_tol;
-    opt.abs_tol = cfg.integrator.abs_tol;
-    xn = dopri5_integrate(rhs, t, t + dt, x, opt);
+    lanes::dopri5_step(kernel, k, p.wind, cfg.integrator, io);
   } else {
-    xn = rk4_step(rhs, t, x, dt);
-  }
-  normalize_attitude(xn);
-  for (int k = 0; k < kRotors; ++k) {
-    xn[idx::rotor_speed + k] = std::max(xn[idx::rotor_speed + k], 0.0);
+    kernel.step(k, io);
   }
   return xn;
 }

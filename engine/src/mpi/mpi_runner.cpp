@@ -46,14 +46,14 @@ void work(const study::Study& s, const runner::RunOptions& o, const std::string&
   const int threads = runner::resolve_threads(o.threads);
   detail::send_text(0, detail::kHello,
                     std::to_string(threads) + " " + sha + " " + std::string(kGitCommit));
-  const runner::SampleFunction fly = runner::sample_function(s, o.interrupt);
+  const runner::SampleFunction fly = runner::sample_function(s, o.interrupt, o.simd);
   const auto partial = runner::partial_path(o.output);
   runner::BatchOptions bo;
   bo.threads = o.threads;
   bo.flush_samples = std::numeric_limits<std::size_t>::max();  // one sink call per block
   bo.flush_seconds = std::numeric_limits<double>::infinity();
   bo.interrupt = o.interrupt;
-  runner::set_grouping(bo, s, o.interrupt);
+  runner::set_grouping(bo, s, o.interrupt, o.simd);
   for (;;) {
     const auto block = detail::receive_samples();
     if (block.empty()) return;

@@ -81,12 +81,17 @@ namespace {
 struct Flyer {
   const study::Study& s;
   const std::atomic<bool>* interrupt;
+  flight::Simd simd;
   std::vector<std::size_t> metric_idx;
   std::vector<bool> keep;
   tbb::enumerable_thread_specific<SampleScratch> scratch;
 
-  Flyer(const study::Study& st, const std::atomic<bool>* stop)
-      : s(st), interrupt(stop), metric_idx(selected_metrics(st)), keep(st.sample_count(), false) {
+  Flyer(const study::Study& st, const std::atomic<bool>* stop, flight::Simd level)
+      : s(st),
+        interrupt(stop),
+        simd(level),
+        metric_idx(selected_metrics(st)),
+        keep(st.sample_count(), false) {
     for (const auto k : s.outputs.trajectory_samples)
       if (k < keep.size()) keep[k] = true;
   }
@@ -96,6 +101,7 @@ struct Flyer {
     so.decimation = s.outputs.trajectory_decimation;
     so.run_time_limit_s = s.outputs.run_time_limit_s;
     so.interrupt = interrupt;
+    so.simd = simd;
     return so;
   }
   void finish(io::SampleRows& rows) const {
@@ -111,8 +117,9 @@ struct Flyer {
 
 }  // namespace
 
-SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt) {
-  auto f = std::make_shared<Flyer>(s, interrupt);
+SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt,
+                               flight::Simd simd) {
+  auto f = std::make_shared<Flyer>(s, interrupt, simd);
   return [f](std::uint64_t k) -> std::optional<io::SampleRows> {
     auto rows = fly_sample(f->s, k, f->options(k), f->scratch.local());
     if (rows) f->finish(*rows);
@@ -120,8 +127,9 @@ SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* i
   };
 }
 
-GroupFunction group_function(const study::Study& s, const std::atomic<bool>* interrupt) {
-  auto f = std::make_shared<Flyer>(s, interrupt);
+GroupFunction group_function(const study::Study& s, const std::atomic<bool>* interrupt,
+                             flight::Simd simd) {
+  auto f = std::make_shared<Flyer>(s, interrupt, simd);
   return [f](std::span<const std::uint64_t> samples) {
     std::vector<SampleOptions> so;
     for (const auto k : samples) so.push_back(f->options(k));
@@ -132,9 +140,10 @@ GroupFunction group_function(const study::Study& s, const std::atomic<bool>* int
   };
 }
 
-void set_grouping(BatchOptions& bo, const study::Study& s, const std::atomic<bool>* interrupt) {
-  bo.group = samples_per_batch(s, flight::simd_level());
-  if (bo.group > 1) bo.fly_group = group_function(s, interrupt);
+void set_grouping(BatchOptions& bo, const study::Study& s, const std::atomic<bool>* interrupt,
+                  flight::Simd simd) {
+  bo.group = samples_per_batch(s, simd);
+  if (bo.group > 1) bo.fly_group = group_function(s, interrupt, simd);
 }
 
 // Refuses an output path that cannot work before anything flies: empty, a directory, a name
@@ -244,7 +253,7 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
     log << "resuming " << partial.string() << ": " << report.samples_skipped << " of "
         << report.samples_total << " samples already done\n";
 
-  SampleFunction fly = sample_function(s, o.interrupt);
+  SampleFunction fly = sample_function(s, o.interrupt, o.simd);
   Sink sink = [&](std::span<const io::SampleRows> batch) {
     try {
       file->write(batch);
@@ -257,7 +266,7 @@ RunReport run_study(const study::Study& s, const RunOptions& o) {
   bo.flush_samples = o.flush_samples;
   bo.flush_seconds = o.flush_seconds;
   bo.interrupt = o.interrupt;
-  set_grouping(bo, s, o.interrupt);
+  set_grouping(bo, s, o.interrupt, o.simd);
   Progress progress(o.progress, todo.size() * s.variants.size(), log);
   const auto write_failed = [&](const std::exception& e) {
     return std::runtime_error("cannot write results: " + std::string(e.what()) +

@@ -171,16 +171,17 @@ TEST(Flight, TurbulenceDrawsAreSharedByVariants) {
   ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), r_full, &s_full).status, Status::ok);
   ASSERT_EQ(testing::fly_recorded(cfg, testing::simplified(), r_simple, &s_simple).status,
             Status::ok);
-  EXPECT_EQ(s_full.words_drawn(), s_simple.words_drawn());
-  EXPECT_GT(s_full.words_drawn(), 0u);
+  // Each flight draws from its own copy of the stream: the caller's is untouched, so every variant
+  // flown with it draws the same normals.
+  EXPECT_EQ(s_full.words_drawn(), 0u);
+  EXPECT_EQ(s_simple.words_drawn(), 0u);
   cfg.wind.turbulence.enabled = false;
   ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), r_calm).status, Status::ok);
   EXPECT_NE(r_full.samples.back().state, r_calm.samples.back().state);
   // The same seed replays bit for bit.
   cfg.wind.turbulence.enabled = true;
-  random::Stream again(7, 3, random::Purpose::turbulence);
   Recorder r_again;
-  ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), r_again, &again).status, Status::ok);
+  ASSERT_EQ(testing::fly_recorded(cfg, testing::full(), r_again, &s_full).status, Status::ok);
   EXPECT_EQ(r_again.samples.back().state, r_full.samples.back().state);
 }
 

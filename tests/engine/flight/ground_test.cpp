@@ -13,6 +13,13 @@ namespace {
 namespace idx = model::idx;
 using testing::Recorder;
 
+// The flight loop's use of the two parts: the contact at the step's altitude, then the hold.
+Contact contact_after_step(GroundState& g, model::StateVector& x) {
+  const Contact c = ground_contact(g, x[idx::position + 1]);
+  if (c == Contact::on_ground) hold_on_ground(g, x);
+  return c;
+}
+
 TEST(Ground, HeldAtRestWhileTheStepWouldSinkIt) {
   GroundState g;
   model::StateVector x = model::initial_state();
@@ -21,7 +28,7 @@ TEST(Ground, HeldAtRestWhileTheStepWouldSinkIt) {
   x[idx::position] = 1e-7;   // and a side force pushed it
   x[idx::omega + 2] = 0.01;  // and a torque turned it
   x[idx::rotor_speed + 2] = 123.0;
-  EXPECT_EQ(apply_ground_contact(g, x), Contact::on_ground);
+  EXPECT_EQ(contact_after_step(g, x), Contact::on_ground);
   model::StateVector expect = model::initial_state();
   expect[idx::rotor_speed + 2] = 123.0;  // the rotors keep spinning up
   EXPECT_EQ(x, expect);
@@ -32,13 +39,13 @@ TEST(Ground, LiftOffThenTouchdown) {
   GroundState g;
   model::StateVector x = model::initial_state();
   x[idx::position + 1] = 1e-9;
-  EXPECT_EQ(apply_ground_contact(g, x), Contact::lifted_off);
+  EXPECT_EQ(contact_after_step(g, x), Contact::lifted_off);
   EXPECT_EQ(x[idx::position + 1], 1e-9);
   EXPECT_FALSE(g.on_ground);
   x[idx::position + 1] = 0.5;
-  EXPECT_EQ(apply_ground_contact(g, x), Contact::airborne);
+  EXPECT_EQ(contact_after_step(g, x), Contact::airborne);
   x[idx::position + 1] = 0.0;
-  EXPECT_EQ(apply_ground_contact(g, x), Contact::touched_down);
+  EXPECT_EQ(contact_after_step(g, x), Contact::touched_down);
 }
 
 // Rotor speeds limited below the hover speed: thrust < weight for the whole flight; the vehicle

@@ -111,7 +111,8 @@ bool stop_now(void* ctx) {
 }
 bool g_true = true;
 
-// Flies `specs` alone (scalar) and in lockstep at every level and lane width, runs in `order`.
+// Flies `specs` alone (flight::fly) and together at every level (the scalar one too) and lane
+// width, runs in `order`.
 // Returns the scalar outcomes' statuses (what the test covered).
 std::vector<Status> check(const FlightConfig& cfg, const std::vector<RunSpec>& specs,
                           std::uint64_t seed, const std::string& what) {
@@ -127,7 +128,10 @@ std::vector<Status> check(const FlightConfig& cfg, const std::vector<RunSpec>& s
     scalar_out[i] = fly(cfg, specs[i].factors, &rng, obs, specs[i].limits);
   }
   std::mt19937 shuffle(static_cast<unsigned>(seed));
-  for (const Simd level : levels()) {
+  // The scalar level too: its runs, flown one by one at width 1, share the group's draws.
+  std::vector<Simd> every = levels();
+  every.insert(every.begin(), Simd::scalar);
+  for (const Simd level : every) {
     for (const int lanes : {1, 2, 4, 8}) {
       // The runs in another order each time: each lands in another lane among other neighbours.
       std::vector<std::size_t> order(n);

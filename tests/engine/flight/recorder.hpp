@@ -47,7 +47,7 @@ class Recorder : public Observer {
 
 // Fly with one recorder attached.
 inline Outcome fly_recorded(const FlightConfig& cfg, const Factors& f, Recorder& rec,
-                            random::Stream* turbulence = nullptr, const Limits& limits = {}) {
+                            const random::Stream* turbulence = nullptr, const Limits& limits = {}) {
   Observer* obs[] = {&rec};
   return fly(cfg, f, turbulence, obs, limits);
 }

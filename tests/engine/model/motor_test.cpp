@@ -11,6 +11,7 @@
 
 #include "quadmc/model/integrator.hpp"
 #include "quadmc/model/rotors.hpp"
+#include "support/reference_model.hpp"
 #include "support/tolerance.hpp"
 
 namespace quadmc::model {
@@ -40,7 +41,9 @@ TEST(Motor, SteadyStateSpeedIsTheRootOfTorqueBalance) {
     // Open loop at constant U reaches it (time constant J_r R/(k_M k_e) ~ 40 ms; 2 s).
     using S = Eigen::Matrix<double, 1, 1>;
     S x{0.0};
-    const auto f = [&](double, const S& s) { return S{motor_at_voltage(m, v, s[0], U).accel}; };
+    const auto f = [&](double, const S& s) {
+      return S{reference::motor_at_voltage(m, v, s[0], U).accel};
+    };
     for (int i = 0; i < 2000; ++i) x = rk4_step(f, i * 1e-3, x, 1e-3);
     EXPECT_NEAR(x[0], w, tol(kMotorSteadyState) * w) << "U = " << U;
     EXPECT_NEAR(steady_state_voltage(m, v, w), U, tol(kRoundOff) * U);

@@ -198,13 +198,12 @@ TEST(SampleFlightLockstep, RunStudyWithSamplesSharingBatchesEqualsTheScalarPath)
   fs::create_directories(dir);
   const flight::Simd level = flight::simd_level();
   const auto run = [&](const std::string& name, flight::Simd simd, int threads) {
-    flight::set_simd_level(simd);
     RunOptions o;
     o.output = dir / name;
     o.threads = threads;
     o.progress = ProgressMode::none;
+    o.simd = simd;
     const RunReport r = run_study(s, o);
-    flight::set_simd_level(level);
     EXPECT_EQ(r.runs_done, s.sample_count() * s.variants.size());
     return io::read_results(o.output);
   };

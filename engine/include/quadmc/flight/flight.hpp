@@ -96,12 +96,14 @@ long control_ratio(const FlightConfig& cfg);
 // Integrator steps of the whole scenario, round(duration / dt); throws unless an integer to 1e-9.
 long scenario_steps(const FlightConfig& cfg);
 
-// Fly one flight. Never throws: an exception inside becomes Status::error with its message.
+// Fly one flight: the lockstep batch of one run at width 1 (fly_lockstep at Simd::scalar), the
+// scalar path. Never throws: an exception inside becomes Status::error with its message.
 // Turbulence (cfg.wind.turbulence.enabled) is stepped whether or not factors.wind is on, so every
-// variant of a sample draws the same normals; `turbulence` must then be non-null.
+// variant of a sample draws the same normals; `turbulence` must then be non-null, and the flight
+// draws from a copy of it.
 // Observers see on_start (t = 0, before the first update), on_step after every integrator step
 // (t = dt, 2 dt, ...), and on_finish with the outcome.
-Outcome fly(const FlightConfig& cfg, const Factors& factors, random::Stream* turbulence,
+Outcome fly(const FlightConfig& cfg, const Factors& factors, const random::Stream* turbulence,
             std::span<Observer* const> observers, const Limits& limits = {});
 
 }  // namespace quadmc::flight

@@ -16,11 +16,8 @@ struct GroundState {
   model::StateVector rest_pose = model::initial_state();  // rigid-body pose held on the ground
 };
 
-// Apply contact to the state x after a step (modified in place when held on the ground).
-Contact apply_ground_contact(GroundState& g, model::StateVector& x);
-// The same in two parts, for a caller that holds the state elsewhere (the lockstep batch): the
-// contact at altitude y after a step (lift-off recorded in g), then, for Contact::on_ground only,
-// the hold of x at the rest pose.
+// The contact at altitude y after a step (lift-off recorded in g), then, for Contact::on_ground
+// only, the hold of the state x at the rest pose (the flight loop reads only y until then).
 Contact ground_contact(GroundState& g, double y);
 void hold_on_ground(const GroundState& g, model::StateVector& x);
 

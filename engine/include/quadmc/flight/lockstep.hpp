@@ -34,10 +34,12 @@ bool simd_supported(Simd s);
 // "scalar", "sse2", "avx2", "avx512"; throws std::invalid_argument naming them otherwise.
 Simd parse_simd(const std::string& name);
 const char* simd_name(Simd s);
-// The process's choice: set_simd_level, else the environment variable QUADMC_SIMD, else the widest
-// this CPU supports. A level the CPU cannot run is refused (std::invalid_argument).
+// The default level: the environment variable QUADMC_SIMD, else the widest this CPU supports
+// (worked out once; nothing changes it). A level the CPU cannot run is refused
+// (std::invalid_argument). Callers choose their own and pass it down (RunOptions::simd).
 Simd simd_level();
-void set_simd_level(Simd s);
+// `name` (a --simd flag) if not empty, else simd_level(); refused as simd_level refuses.
+Simd choose_simd(const std::string& name);
 // Lanes per batch of each level's kernel (2, 4, 8; scalar 1).
 int simd_lanes(Simd s);
 

@@ -1,7 +1,7 @@
 #pragma once
 // The constants of the Dryden low-altitude scales (turbulence::altitude_ft, altitude_base,
 // altitude_scales_of), in a header of their own as dryden_series.hpp: the lockstep kernel works
-// the scales out at its instruction set's width (engine/src/flight/lockstep/kernel.inl) and
+// the scales out at its instruction set's width (engine/src/model/lanes/dryden.inl) and
 // includes nothing else of the model.
 //   h_ft = clamp(max(y, min_altitude) / kFoot, 0, kMaxAltitudeFt),  b = 0.177 + 0.000823 h_ft,
 //   L_w = h_ft kFoot,  L_u = L_v = h_ft / b^1.2 kFoot,  sigma_u = sigma_v = sigma_w / b^0.4.

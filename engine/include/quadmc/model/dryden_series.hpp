@@ -1,7 +1,7 @@
 #pragma once
 // The constants of the Dryden vertical filter's noise-covariance series
 // (turbulence::moment_integrals), in a header of their own: the lockstep kernel sums the same
-// series at its instruction set's width (engine/src/flight/lockstep/kernel.inl) and includes
+// series at its instruction set's width (engine/src/model/lanes/dryden.inl) and includes
 // nothing else of the model, whose inline code must not be compiled for its instruction set.
 //   I_n(x) = sum_k (-2)^k x^(n+k+1) / (k! (n+k+1)), n = 0, 1, 2, for x < kSeriesBelow
 // (the closed forms cancel catastrophically when dt << tau, the usual case).

@@ -38,8 +38,8 @@ double steady_state_speed(const Motor& m, const Vehicle& v, double U);
 // does not move the pole.
 double speed_loop_pole(const Motor& m, const Vehicle& v, double w);
 
-// Motor at constant voltage U (no speed loop), quasi-steady current.
-MotorPoint motor_at_voltage(const Motor& m, const Vehicle& v, double w, double U);
+// m.model's law at speed w and held command w_cmd (the kernel's, at width 1).
+MotorPoint motor_point(const Motor& m, const Vehicle& v, double w, double w_cmd);
 
 // bldc with its speed loop: speed w, held command w_cmd.
 MotorPoint bldc(const Motor& m, const Vehicle& v, double w, double w_cmd);

@@ -8,6 +8,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "quadmc/flight/lockstep.hpp"
 #include "quadmc/io/results.hpp"
 #include "quadmc/runner/batch.hpp"
 #include "quadmc/runner/progress.hpp"
@@ -27,6 +28,8 @@ struct RunOptions {
   double flush_seconds = 5.0;
   const std::atomic<bool>* interrupt = nullptr;
   std::ostream* log = nullptr;  // progress and messages (std::cerr when null)
+  // The flight path (quadmc run --simd, QUADMC_SIMD); every level gives the same bits.
+  flight::Simd simd = flight::simd_level();
   // Flies the samples left to do and feeds the file's sink: run_batch on this machine when
   // empty; the MPI coordinator (quadmc/mpi/mpi_runner.hpp) spreads them over ranks instead.
   BatchFunction batch;
@@ -51,12 +54,15 @@ std::vector<std::size_t> selected_metrics(const study::Study& s);
 
 // The study's per-sample function as run_study flies it (kept trajectories, selected metrics, time
 // limit), with its own per-thread scratch: MPI worker ranks fly their samples with it.
-SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt);
+SampleFunction sample_function(const study::Study& s, const std::atomic<bool>* interrupt,
+                               flight::Simd simd = flight::simd_level());
 // Several consecutive samples at once (fly_samples), rows as sample_function gives them.
-GroupFunction group_function(const study::Study& s, const std::atomic<bool>* interrupt);
-// Has run_batch fly the samples of `s` in groups that fill whole lockstep batches on this
-// process's flight path (samples_per_batch).
-void set_grouping(BatchOptions& bo, const study::Study& s, const std::atomic<bool>* interrupt);
+GroupFunction group_function(const study::Study& s, const std::atomic<bool>* interrupt,
+                             flight::Simd simd = flight::simd_level());
+// Has run_batch fly the samples of `s` in groups that fill whole lockstep batches on the
+// flight path `simd` (samples_per_batch).
+void set_grouping(BatchOptions& bo, const study::Study& s, const std::atomic<bool>* interrupt,
+                  flight::Simd simd);
 
 // Throws std::runtime_error (existing output without --force, a partial file of another study,
 // ...) before any flight starts.

@@ -24,6 +24,7 @@ void plan_group(GroupPlan& p) {
     p.ideal = cfg.motor.model == MotorModel::ideal;
     p.feedforward = cfg.motor.speed_feedforward;
     p.turbulent = cfg.wind.turbulence.enabled;
+    p.dopri5 = cfg.integrator.kind == IntegratorKind::dopri5;
     if (p.turbulent && !p.group->turbulence)
       throw std::invalid_argument("wind.turbulence.enabled but no turbulence stream was given");
     if (p.turbulent) {  // as flight::fly draws them: the stationary start, then step by step

@@ -24,7 +24,8 @@ struct GroupPlan {
   double dt = 0.0;
   long ratio = 1, n_steps = 0;
   bool ideal = false, feedforward = false, turbulent = false;
-  std::string error;  // not empty: the configuration cannot be flown (every run fails with it)
+  bool dopri5 = false;  // cfg.integrator.kind: dopri5 flies at width 1 only
+  std::string error;    // not empty: the configuration cannot be flown (every run fails with it)
   // The group's turbulence stream after the stationary start, and that start.
   random::Stream rng{0, 0, random::Purpose::turbulence};
   model::turbulence::State ts0;
@@ -43,7 +44,7 @@ struct GroupPlan {
   // control instants, the same kernel branches and the same per-step work.
   bool fits(const GroupPlan& o) const {
     return dt == o.dt && ratio == o.ratio && n_steps == o.n_steps && ideal == o.ideal &&
-           feedforward == o.feedforward && turbulent == o.turbulent;
+           feedforward == o.feedforward && turbulent == o.turbulent && dopri5 == o.dopri5;
   }
 };
 

@@ -1,12 +1,10 @@
 // Which lockstep kernel runs: the CPU's widest instruction set unless QUADMC_SIMD or
 // set_simd_level says otherwise (docs/performance.md). Every level computes the same bits.
-#include <atomic>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
 
-#include "consts.hpp"
-#include "kernel.hpp"
+#include "batch.hpp"
 #include "quadmc/flight/lockstep.hpp"
 
 namespace quadmc::flight {
@@ -27,14 +25,14 @@ bool cpu_has(Simd s) {
 
 }  // namespace
 
-lockstep::Kernel lockstep::kernel(Simd s, int lanes) {
+lockstep::Kernel lockstep::kernel_of(Simd s, int lanes) {
   switch (s) {
     case Simd::sse2:
-      return lockstep::sse2::kernel(lanes);
+      return model::lanes::sse2::kernel(lanes);
     case Simd::avx2:
-      return lockstep::avx2::kernel(lanes);
+      return model::lanes::avx2::kernel(lanes);
     case Simd::avx512:
-      return lockstep::avx512::kernel(lanes);
+      return model::lanes::avx512::kernel(lanes);
     case Simd::scalar:
       break;
   }
@@ -55,11 +53,6 @@ Simd default_level() {
   return Simd::sse2;
 }
 
-std::atomic<int>& chosen_level() {
-  static std::atomic<int> level{-1};
-  return level;
-}
-
 }  // namespace
 
 bool simd_supported(Simd s) {
@@ -78,19 +71,16 @@ const char* simd_name(Simd s) {
 }
 
 Simd simd_level() {
-  int v = chosen_level().load(std::memory_order_relaxed);
-  if (v < 0) {
-    v = static_cast<int>(default_level());
-    chosen_level().store(v, std::memory_order_relaxed);
-  }
-  return static_cast<Simd>(v);
+  static const Simd level = default_level();
+  return level;
 }
 
-void set_simd_level(Simd s) {
+Simd choose_simd(const std::string& name) {
+  if (name.empty()) return simd_level();
+  const Simd s = parse_simd(name);
   if (!cpu_has(s))
-    throw std::invalid_argument(std::string("SIMD level ") + simd_name(s) +
-                                ": this CPU cannot run it");
-  chosen_level().store(static_cast<int>(s), std::memory_order_relaxed);
+    throw std::invalid_argument(std::string("SIMD level ") + name + ": this CPU cannot run it");
+  return s;
 }
 
 int simd_lanes(Simd s) {

@@ -1,4 +1,5 @@
-// The lockstep kernel (engine/src/flight/lockstep/kernel.inl) against model::step and
+// The model's kernel (engine/src/model/lanes/kernel.inl) at every width against model::step (its
+// width 1) and
 // model::rotation_of, bit for bit, lane by lane, on random states that reach every branch the
 // scalar code has: altitudes at and below the ground (no profile), a negative quaternion scalar
 // part (the renormalisation's sign), an unnormalised quaternion, rotor speeds slightly below zero
@@ -17,7 +18,8 @@
 #include <random>
 #include <string>
 
-#include "../engine/src/flight/lockstep/consts.hpp"
+#include "../engine/src/flight/lockstep/batch.hpp"
+#include "../engine/src/model/lanes/consts.hpp"
 #include "quadmc/flight/divergence.hpp"
 #include "quadmc/model/dynamics.hpp"
 #include "quadmc/model/rotation.hpp"
@@ -29,6 +31,11 @@ namespace quadmc::flight::lockstep {
 namespace {
 
 namespace idx = model::idx;
+using model::lanes::Consts;
+using model::lanes::consts_of;
+using model::lanes::kWidths;
+using model::lanes::set_lane;
+using model::lanes::TurbulenceIO;
 
 bool same(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -68,7 +75,7 @@ void for_each_kernel(F&& f) {
   for (const Simd level : {Simd::sse2, Simd::avx2, Simd::avx512}) {
     if (!simd_supported(level)) continue;
     for (const int B : kWidths) {
-      const Kernel kern = kernel(level, B);
+      const Kernel kern = kernel_of(level, B);
       ASSERT_NE(kern.step, nullptr);
       ASSERT_NE(kern.profile, nullptr);
       ASSERT_NE(kern.moments, nullptr);

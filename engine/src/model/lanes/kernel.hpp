@@ -1,10 +1,11 @@
 #pragma once
-// The lockstep kernel's interface (internal to the flight module): one RK4 step of B flights of
-// one configuration at once, structure-of-arrays, compiled once per instruction set
-// (kernel_sse2.cpp, kernel_avx2.cpp, kernel_avx512.cpp include kernel.inl). Plain data only:
-// nothing inline crosses the instruction-set boundary (see kernel.inl).
+// The flight model's lanes (internal to the engine): the right-hand side, one integrator step and
+// the Dryden filter for B flights at once, structure-of-arrays, written once (kernel.inl) and
+// compiled once per instruction set (kernel_sse2.cpp, kernel_avx2.cpp, kernel_avx512.cpp). Width 1
+// of the sse2 build is the scalar path (scalar.hpp). Plain data only: nothing inline crosses the
+// instruction-set boundary (see kernel.inl).
 
-namespace quadmc::flight::lockstep {
+namespace quadmc::model::lanes {
 
 // Most lanes a kernel has (AVX-512: 8 doubles).
 inline constexpr int kMaxLanes = 8;
@@ -42,6 +43,9 @@ struct Consts {
   double sigma_w[kMaxLanes];       // turbulence::AltitudeScales::sigma_w (0.1 w20)
 };
 
+// The factor switches as 0/1 lanes ([kFactorCount][B]), in this order.
+enum Factor { kCentripetal, kGyro, kDrag, kWind, kRotorInertia, kFactorCount };
+
 // State index order of model::StateVector; arrays are [index][lane], `lanes` doubles apart.
 struct StepIO {
   double* x;                  // [17][B] in: state at t; out: after the step, normalised, w >= 0
@@ -52,14 +56,42 @@ struct StepIO {
   const double* limit_sq;     // [3][B] quick_limit_sq of max_speed, max_rate, max_distance
   const double* command;      // [4][B] held rotor speed commands
   const double* turbulence;   // [3][B] held turbulent wind, inertial
-  const double* factors;      // [5][B] 0/1: centripetal, gyro, drag, wind, rotor_inertia
+  const double* factors;      // [kFactorCount][B] 0/1, in Factor's order
   const double* profile;      // [B] MeanWind::profile_factor at the state's altitude (first stage)
   const double* gust;         // [3][B] MeanWind::gust_speed at t, t + h/2, t + h
   double t, h;                // the same in every lane
   double* velocity_inertial;  // [3][B] out: R_out * velocity_body(x_out) as Eigen multiplies
 };
 
+// One RK4 step of io.x, projected (normalised quaternion, w >= 0) and reported.
 using StepFn = void (*)(const Consts&, const StepIO&);
+// io.x as another integrator left it (dopri5) projected and reported as StepFn does.
+using FinishFn = void (*)(const Consts&, const StepIO&);
+
+// dx/dt at one point, and optionally the algebraic quantities there.
+struct RhsIO {
+  const double* x;           // [17][B] state
+  const double* command;     // [4][B] held rotor speed commands
+  const double* turbulence;  // [3][B] held turbulent wind, inertial
+  const double* factors;     // [kFactorCount][B]
+  const double* gust;        // [B] MeanWind::gust_speed(t)
+  double* dx;                // [17][B] out
+  // [17][B] out, or null: total force (body, 3), total torque (body, 3), ambient wind (inertial,
+  // 3), motor voltages (4), motor currents (4).
+  double* outputs;
+};
+using RhsFn = void (*)(const Consts&, const RhsIO&);
+
+// One motor law per lane at rotor speed `speed` and held command `command`.
+struct MotorIO {
+  const double* speed;    // [B]
+  const double* command;  // [B]
+  double* voltage;        // [B] out, after saturation
+  double* current;        // [B] out, quasi-steady
+  double* accel;          // [B] out, dw/dt
+  double* saturated;      // [B] out, 1 where the speed loop's voltage was clipped, else 0
+};
+using MotorFn = void (*)(const Consts&, const MotorIO&);
 
 // The Dryden filter over one step of length dt, as the scalar loop calls it: the airspeed
 // |R v - gust profile e_w|, turbulence::scales(p, altitude, airspeed, memo) with the memo of the
@@ -87,6 +119,9 @@ using MomentsFn = void (*)(const double* x, double* i0, double* i1, double* i2);
 // One instruction set's functions at one width (all null when there is none).
 struct Kernel {
   StepFn step = nullptr;
+  FinishFn finish = nullptr;
+  RhsFn rhs = nullptr;
+  MotorFn motors = nullptr;
   ProfileFn profile = nullptr;
   MomentsFn moments = nullptr;
   TurbulenceFn turbulence = nullptr;
@@ -105,4 +140,4 @@ namespace avx512 {
 Kernel kernel(int lanes);
 }
 
-}  // namespace quadmc::flight::lockstep
+}  // namespace quadmc::model::lanes

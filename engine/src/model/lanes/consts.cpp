@@ -1,4 +1,4 @@
-// The constants a lockstep kernel reads, worked out once per flight from the configuration.
+// The constants the kernel reads, worked out once per flight from the configuration.
 #include "consts.hpp"
 
 #include <numbers>
@@ -6,26 +6,14 @@
 #include "quadmc/model/turbulence.hpp"
 #include "quadmc/model/wind.hpp"
 
-namespace quadmc::flight {
+namespace quadmc::model::lanes {
 
-void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::Plant& plant) {
-  const Vehicle& v = cfg.vehicle;
-  const Motor& m = cfg.motor;
+void set_motor_lane(Consts& k, int l, const Motor& m, const Vehicle& v) {
   k.ideal = m.model == MotorModel::ideal;
   k.feedforward = m.speed_feedforward;
-  k.mass[l] = v.mass;
-  k.gravity[l] = v.gravity;
-  k.thrust_coeff[l] = v.thrust_coeff;
-  k.arm_thrust[l] = v.thrust_coeff * v.arm_length;
   k.drag_torque_coeff[l] = v.drag_torque_coeff;
   k.rotor_inertia[l] = v.rotor_inertia;
-  k.inertia[0][l] = v.inertia.Ixx;
-  k.inertia[1][l] = v.inertia.Iyy;
-  k.inertia[2][l] = v.inertia.Izz;
-  k.inv_mass[l] = 1.0 / v.mass;
   k.inv_rotor_inertia[l] = 1.0 / v.rotor_inertia;
-  for (int i = 0; i < 3; ++i) k.inv_inertia[i][l] = 1.0 / k.inertia[i][l];
-  for (int i = 0; i < 3; ++i) k.drag[i][l] = v.drag_coeff[i];
   k.back_emf[l] = m.back_emf;
   k.torque_constant[l] = m.torque_constant;
   k.speed_kp[l] = m.speed_kp;
@@ -36,6 +24,21 @@ void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::
   k.kr[l] = m.torque_constant / m.resistance;
   k.inv_bldc_den[l] = 1.0 / (v.rotor_inertia + k.kr[l] * m.speed_kd);
   k.ff_coeff[l] = m.resistance * v.drag_torque_coeff;
+}
+
+void set_lane(Consts& k, int l, const FlightConfig& cfg, const Plant& plant) {
+  const Vehicle& v = cfg.vehicle;
+  set_motor_lane(k, l, cfg.motor, v);
+  k.mass[l] = v.mass;
+  k.gravity[l] = v.gravity;
+  k.thrust_coeff[l] = v.thrust_coeff;
+  k.arm_thrust[l] = v.thrust_coeff * v.arm_length;
+  k.inertia[0][l] = v.inertia.Ixx;
+  k.inertia[1][l] = v.inertia.Iyy;
+  k.inertia[2][l] = v.inertia.Izz;
+  k.inv_mass[l] = 1.0 / v.mass;
+  for (int i = 0; i < 3; ++i) k.inv_inertia[i][l] = 1.0 / k.inertia[i][l];
+  for (int i = 0; i < 3; ++i) k.drag[i][l] = v.drag_coeff[i];
   k.pressure_coeff[l] = cfg.wind.pressure_coeff;
   const double r = v.body_radius;
   k.area_base[l] = v.fill_base * std::numbers::pi * r * r;
@@ -45,13 +48,18 @@ void lockstep::set_lane(Consts& k, int l, const FlightConfig& cfg, const model::
   k.profile_exponent[l] = cfg.wind.profile_exponent;
   k.min_airspeed[l] = cfg.wind.turbulence.min_airspeed;
   k.min_altitude[l] = cfg.wind.turbulence.min_altitude;
-  k.sigma_w[l] = model::turbulence::altitude_scales(cfg.wind.turbulence, 0.0).sigma_w;
+  k.sigma_w[l] = turbulence::altitude_scales(cfg.wind.turbulence, 0.0).sigma_w;
 }
 
-lockstep::Consts lockstep::consts_of(const FlightConfig& cfg, const model::Plant& plant) {
+void set_factors(double* factors, int lane, int width, const Factors& f) {
+  const bool on[kFactorCount] = {f.centripetal, f.gyro, f.drag, f.wind, f.rotor_inertia};
+  for (int i = 0; i < kFactorCount; ++i) factors[i * width + lane] = on[i] ? 1.0 : 0.0;
+}
+
+Consts consts_of(const FlightConfig& cfg, const Plant& plant) {
   Consts k{};
   for (int l = 0; l < kMaxLanes; ++l) set_lane(k, l, cfg, plant);
   return k;
 }
 
-}  // namespace quadmc::flight
+}  // namespace quadmc::model::lanes
