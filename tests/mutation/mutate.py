@@ -105,8 +105,14 @@ def failed_names(out, kind):
     return ", ".join(dict.fromkeys(names)) or "(exit code)"
 
 
-def targets_of(tests):
-    return {parse_test(t)[1] for t in tests if parse_test(t)[0] == "gtest"}
+def targets_of(tests, file=""):
+    """The build targets a mutant's tests need: each GoogleTest binary, and the quadmc executable
+    when a pytest command tests a mutant of the engine (the tests run $QUADMC_BIN)."""
+    kinds = [parse_test(t) for t in tests]
+    targets = {binary for kind, binary, _ in kinds if kind == "gtest"}
+    if file.startswith("engine/") and any(kind == "pytest" for kind, _, _ in kinds):
+        targets.add("quadmc")
+    return targets
 
 
 def main(argv=None):
@@ -152,7 +158,7 @@ def main(argv=None):
 
     # Baseline: every test of every applicable mutant passes on the unmutated copy.
     log("=== baseline (unmutated)")
-    ok, out = build(build_dir, set().union(*[targets_of(m["tests"]) for m in applicable]),
+    ok, out = build(build_dir, set().union(*[targets_of(m["tests"], m["file"]) for m in applicable]),
                     args.jobs)
     if not ok:
         sys.exit("baseline build failed:\n" + out)
@@ -171,7 +177,7 @@ def main(argv=None):
         try:
             with open(path, "w") as f:
                 f.write(original.replace(m["original"], m["replacement"], 1))
-            built, out = build(build_dir, targets_of(m["tests"]), args.jobs)
+            built, out = build(build_dir, targets_of(m["tests"], m["file"]), args.jobs)
             if not built:
                 rows[m["id"]] = ("does not compile", out.strip().splitlines()[-1:][0]
                                  if out.strip() else "", time.time() - t0)
@@ -192,7 +198,7 @@ def main(argv=None):
         log(f"    {rows[m['id']][0]} {rows[m['id']][1]}")
 
     # Rebuild the unmutated copy so a later run starts clean.
-    build(build_dir, set().union(*[targets_of(m["tests"]) for m in applicable]) or set(),
+    build(build_dir, set().union(*[targets_of(m["tests"], m["file"]) for m in applicable]) or set(),
           args.jobs)
 
     lines = ["| mutant | module | file | what it breaks | result | caught by |",

@@ -144,3 +144,25 @@ def test_grid_points_are_strata_of_the_bootstrap_not_random_draws():
     one = st.mean_with_ci(d[::per], 500, 2, 0.95, strata[::per])
     assert np.isnan(one[1][0]) and np.isnan(one[3][0]) and one[0][0] == pytest.approx(
         d[::per].mean())
+
+
+def test_threshold_events_count_each_operator_and_only_flown_ok_runs():
+    """by_variant on hand-made runs: >= and <= include the bound, > and < do not, and a failed run
+    (whose metrics may still be finite, as the engine's max_tilt_deg is) counts under "failed"
+    only; NaN values are not runs of the threshold's event."""
+    from types import SimpleNamespace
+    from quadmc_report import io as rio
+    y = np.array([1.0, 2.0, 3.0, np.nan, 5.0, 2.0, 9.0, 2.0])
+    status = np.array([0, 0, 0, 0, 1, 0, 0, 0], dtype=np.int32)  # run 4 failed (y = 5 finite)
+    res = SimpleNamespace(variant_names=["a", "b"], variant_id=np.array([0, 0, 0, 0, 0, 1, 1, 1]),
+                          status=status, metrics={"m": y})
+    ths = [probability.parse_threshold(f"m {op} 2") for op in (">", ">=", "<", "<=")]
+    rows = {(r.event, r.variant): (r.events, r.runs) for r in probability.by_variant(res, ths)}
+    assert rows[(probability.FAILED, "a")] == (1, 5) and rows[(probability.FAILED, "b")] == (0, 3)
+    # variant a: flown ok with a finite value: 1, 2, 3 (run 3 is NaN, run 4 failed)
+    assert rows[("m > 2", "a")] == (1, 3) and rows[("m >= 2", "a")] == (2, 3)
+    assert rows[("m < 2", "a")] == (1, 3) and rows[("m <= 2", "a")] == (2, 3)
+    # variant b: 2, 9, 2
+    assert rows[("m > 2", "b")] == (1, 3) and rows[("m >= 2", "b")] == (3, 3)
+    assert rows[("m < 2", "b")] == (0, 3) and rows[("m <= 2", "b")] == (2, 3)
+    assert rio.STATUS_OK == 0

@@ -5,6 +5,7 @@ import itertools
 
 import numpy as np
 import pytest
+from scipy import stats as sps
 
 from quadmc_report import statistics as st
 
@@ -218,6 +219,51 @@ def test_spearman():
     assert rho == pytest.approx(1.0) and n == 200
     rho, p, lo, hi, _ = st.spearman_with_ci(x, rng.uniform(size=200))
     assert lo < 0 < hi and p > 0.05
+
+
+def test_spearman_interval_is_fisher_z_with_the_fieller_hartley_pearson_error():
+    rng = np.random.Generator(np.random.PCG64(4))
+    x = rng.uniform(size=30)
+    y = x + rng.normal(scale=0.3, size=30)
+    rho_ref = sps.spearmanr(x, y)[0]
+    # two-sided normal quantiles of levels 0.95 and 0.9
+    for level, zq in ((0.95, 1.959963984540054), (0.9, 1.6448536269514722)):
+        rho, p, lo, hi, n = st.spearman_with_ci(x, y, level)
+        half = zq * 1.06 / np.sqrt(30 - 3)
+        assert rho == pytest.approx(rho_ref, abs=1e-15) and n == 30
+        assert lo == pytest.approx(np.tanh(np.arctanh(rho_ref) - half), abs=1e-12)
+        assert hi == pytest.approx(np.tanh(np.arctanh(rho_ref) + half), abs=1e-12)
+
+
+def test_spearman_interval_covers_the_population_rank_correlation():
+    """Bivariate normal samples of n = 12 with Pearson r = 0.6, whose Spearman correlation is
+    (6/pi) asin(r/2): the 95 % interval covered it in 95.85 % of 4000 seeded replicates (binomial
+    sd 0.3 %); the bounds allow about 5 sd either way. The interval with sqrt(n) for sqrt(n - 3),
+    or a one-sided quantile, covers about 91 %."""
+    rng = np.random.Generator(np.random.PCG64(3))
+    r, n, reps = 0.6, 12, 4000
+    rho_s = 6 / np.pi * np.arcsin(r / 2)
+    covered = 0
+    for _ in range(reps):
+        z = rng.multivariate_normal([0, 0], [[1, r], [r, 1]], size=n)
+        _, _, lo, hi, _ = st.spearman_with_ci(z[:, 0], z[:, 1])
+        covered += lo <= rho_s <= hi
+    assert 0.94 <= covered / reps <= 0.975
+
+
+def test_blocked_oneway_anova_splits_an_additive_table_exactly():
+    """y = a_variant + b_sample + e with e's rows and columns summing to 0: the sums of squares are
+    n sum (a - mean a)^2 = 4 * 2, v sum (b - mean b)^2 = 3 * 9 and sum e^2 = 4, of 39 in all."""
+    a = np.array([0.0, 1.0, 2.0])
+    b = np.array([0.0, 0.0, 3.0, 3.0])
+    e = np.array([[1.0, -1.0, 0.0], [-1.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    y = 5.0 + a[None, :] + b[:, None] + e
+    shares = st.blocked_oneway_anova(y)
+    assert shares["variant"] == pytest.approx(8 / 39, abs=1e-12)
+    assert shares["between samples"] == pytest.approx(27 / 39, abs=1e-12)
+    assert shares["residual (variant x sample)"] == pytest.approx(4 / 39, abs=1e-12)
+    flat = st.blocked_oneway_anova(np.full((4, 3), 2.0))
+    assert all(np.isnan(v) for v in flat.values())
 
 
 def test_pairing_excludes_every_sample_with_a_failed_run(tmp_path):

@@ -7,62 +7,13 @@
 #include <filesystem>
 #include <limits>
 
+#include "results_fixture.hpp"
+
 namespace quadmc::io {
 namespace {
 namespace fs = std::filesystem;
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::path(QUADMC_BINARY_DIR) / "test-scratch" / "io";
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  fs::remove(p);
-  return p;
-}
-
-// A small study shape: 5 samples x 3 variants, one parameter, two metrics.
-Results skeleton() {
-  Results r;
-  r.engine_version = "test";
-  r.git_commit = "abc";
-  r.created_utc = "2026-01-01T00:00:00Z";
-  r.study_name = "unit";
-  r.study_json = R"({"name":"unit"})";
-  r.study_sha256 = "0123";
-  r.seed = 0xfedcba9876543210ull;  // above 2^63: must survive as uint64
-  r.sample_count = 5;
-  r.variants = {{"simplified", {}}, {"gyro", {true}}, {"full", {true, true, true, true, false}}};
-  r.reference_variant = 0;
-  r.status_names = {"ok", "diverged", "tilt_exceeded", "crashed", "timeout", "error"};
-  r.trajectory_samples = {2};
-  r.metric_specs = {{"m_a", "m", "first"}, {"m_b", "s", "second"}};
-  ParamColumn p{"vehicle.mass", "/vehicle/mass", "uniform(0.9, 1.1)", {}};
-  for (std::uint64_t k = 0; k < 15; ++k)
-    p.values.push_back(0.9 + 0.01 * static_cast<double>(k / 3));
-  r.params.push_back(p);
-  allocate_rows(r);
-  return r;
-}
-
-SampleRows rows_for(std::uint64_t sample) {
-  SampleRows s;
-  s.sample = sample;
-  for (int v = 0; v < 3; ++v) {
-    RunRow r;
-    r.status = (sample == 3 && v == 2) ? 1 : 0;
-    r.wall_time_s = 0.001 * static_cast<double>(sample);
-    r.message = r.status ? "diverged at t = 1.5 s" : "";
-    r.metrics = {static_cast<double>(sample) + 0.1 * v, std::sqrt(2.0) * static_cast<double>(v)};
-    s.runs.push_back(r);
-  }
-  if (sample == 2) {
-    Trajectory t{
-        "gyro",
-        {true},
-        {{"t", "s", 1, {0.0, 0.5, 1.0}}, {"position", "m", 3, {0, 0, 0, 0, 0.1, 0, 0, 0.2, 0}}}};
-    s.trajectories.push_back(t);
-  }
-  return s;
-}
+using fixture::scratch;
+using fixture::skeleton;
 
 TEST(Results, AllocatedRowsAreNotRunAndIndexedByRunId) {
   const Results r = skeleton();
@@ -123,114 +74,6 @@ TEST(Results, RefusesOtherFormatsAndVersions) {
   const auto q = scratch("notresults.h5");
   { h5::Handle f = h5::create_file(q); }
   EXPECT_THROW(read_results(q), std::runtime_error);
-}
-
-TEST(PartialFile, BatchesLandByRunIdWhateverTheirOrder) {
-  const auto pa = scratch("a.h5.partial"), pb = scratch("b.h5.partial");
-  const auto fa = scratch("a.h5"), fb = scratch("b.h5");
-  {
-    auto a = PartialFile::create(pa, skeleton());
-    const SampleRows batch1[] = {rows_for(4), rows_for(0)};
-    const SampleRows batch2[] = {rows_for(2), rows_for(1), rows_for(3)};
-    a.write(batch1);
-    a.write(batch2);
-    a.finalize(fa);
-  }
-  {
-    auto b = PartialFile::create(pb, skeleton());
-    for (std::uint64_t k = 0; k < 5; ++k) {
-      const SampleRows one[] = {rows_for(k)};
-      b.write(one);
-    }
-    b.finalize(fb);
-  }
-  EXPECT_FALSE(fs::exists(pa));
-  EXPECT_FALSE(fs::exists(PartialFile::side_dir(pa)));
-  const Results ra = read_results(fa), rb = read_results(fb);
-  EXPECT_TRUE(differences(ra, rb).empty()) << ::testing::PrintToString(differences(ra, rb));
-  EXPECT_EQ(ra.status[3 * 3 + 2], 1);
-  EXPECT_EQ(ra.message[3 * 3 + 2], "diverged at t = 1.5 s");
-  EXPECT_EQ(ra.metrics[0][4 * 3 + 1], 4.1);
-  const auto traj = read_trajectories(fa, 2);
-  ASSERT_EQ(traj.size(), 1u);
-  EXPECT_EQ(traj[0].variant, "gyro");
-  EXPECT_TRUE(traj[0].factors.gyro);
-  ASSERT_NE(traj[0].find("position"), nullptr);
-  EXPECT_EQ(traj[0].find("position")->width, 3u);
-  EXPECT_EQ(traj[0].find("position")->data[7], 0.2);
-}
-
-TEST(PartialFile, ReopenedPartialKnowsWhatIsDone) {
-  const auto p = scratch("reopen.h5.partial");
-  {
-    auto f = PartialFile::create(p, skeleton());
-    const SampleRows batch[] = {rows_for(1), rows_for(3)};
-    f.write(batch);
-  }  // closed without finalising, like an interrupted run
-  auto f = PartialFile::open(p);
-  const auto& c = f.contents();
-  EXPECT_FALSE(c.sample_done(0));
-  EXPECT_TRUE(c.sample_done(1));
-  EXPECT_TRUE(c.sample_done(3));
-  EXPECT_EQ(c.metrics[0][3 * 3 + 1], 3.1);
-  EXPECT_EQ(c.status[0], kStatusNotRun);
-}
-
-TEST(Merge, ShardsGiveTheSingleFileAndRefuseOverlapOrGap) {
-  const auto single = scratch("single.h5");
-  {
-    auto f = PartialFile::create(scratch("single.h5.partial"), skeleton());
-    std::vector<SampleRows> all;
-    for (std::uint64_t k = 0; k < 5; ++k) all.push_back(rows_for(k));
-    f.write(all);
-    f.finalize(single);
-  }
-  const fs::path s0 = scratch("s0.h5"), s1 = scratch("s1.h5"), s1b = scratch("s1b.h5");
-  auto shard = [&](const fs::path& out, std::vector<std::uint64_t> samples, const char* label) {
-    Results sk = skeleton();
-    sk.shard = label;
-    auto f = PartialFile::create(fs::path(out.string() + ".partial"), sk);
-    std::vector<SampleRows> rows;
-    for (auto k : samples) rows.push_back(rows_for(k));
-    f.write(rows);
-    f.finalize(out);
-  };
-  shard(s0, {0, 2, 4}, "0/2");
-  shard(s1, {1, 3}, "1/2");
-  shard(s1b, {1}, "1/2");
-  const auto merged = scratch("merged.h5");
-  const fs::path ok[] = {s1, s0};  // any order
-  merge_results(ok, merged);
-  const Results a = read_results(single), b = read_results(merged);
-  EXPECT_TRUE(differences(a, b).empty()) << ::testing::PrintToString(differences(a, b));
-  EXPECT_EQ(read_trajectories(merged, 2)[0].find("t")->data,
-            read_trajectories(single, 2)[0].find("t")->data);
-
-  const fs::path overlap[] = {s0, s1, s1b};
-  EXPECT_THROW(merge_results(overlap, scratch("bad1.h5")), std::runtime_error);
-  const fs::path gap[] = {s0, s1b};
-  try {
-    merge_results(gap, scratch("bad2.h5"));
-    FAIL() << "a gap must be refused";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("sample 3"), std::string::npos) << e.what();
-  }
-}
-
-TEST(Merge, RefusesAnotherStudy) {
-  const fs::path a = scratch("study_a.h5"), b = scratch("study_b.h5");
-  Results ra = skeleton();
-  ra.done.assign(ra.run_count(), 0);
-  for (int k = 0; k < 6; ++k) ra.done[k] = 1;
-  ra.complete = true;  // complete shard files: refused for the study, not for being partial
-  write_results(a, ra);
-  Results rb = skeleton();
-  rb.study_sha256 = "9999";
-  for (std::size_t k = 6; k < rb.run_count(); ++k) rb.done[k] = 1;
-  rb.complete = true;
-  write_results(b, rb);
-  const fs::path in[] = {a, b};
-  EXPECT_THROW(merge_results(in, scratch("bad3.h5")), std::runtime_error);
 }
 
 }  // namespace
