@@ -25,9 +25,29 @@ def read_csv(path):
         return list(csv.DictReader(f))
 
 
+# What a figure must show, measured on the factorial fixture's twelve figures: each is at least
+# 487 x 396 px; 8.5-55 % of its pixels differ from the background (the corner's colour) and
+# 0.70-47 % are saturated colours (max - min channel > 40: plotted data; axes, text and grid are
+# grey, and empty axes have none). The bounds keep a factor 2 or more below the smallest.
+MIN_FIGURE_PX = (400, 300)
+MIN_INK = 0.04
+MIN_COLOURED = 0.002
+
+
 def assert_png(path):
+    """Decode the figure and check its size and that it shows plotted data."""
+    from PIL import Image
     with open(path, "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n", path
+    with Image.open(path) as im:
+        im.load()  # decodes every row: a truncated file raises here
+        rgb = np.asarray(im.convert("RGB")).astype(int)
+    height, width = rgb.shape[:2]
+    assert width >= MIN_FIGURE_PX[0] and height >= MIN_FIGURE_PX[1], (path, width, height)
+    ink = float(np.mean(np.any(rgb != rgb[0, 0], axis=-1)))
+    coloured = float(np.mean(rgb.max(axis=-1) - rgb.min(axis=-1) > 40))
+    assert MIN_INK <= ink <= 0.95, (path, ink)
+    assert coloured >= MIN_COLOURED, (path, coloured, "no plotted data")
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +74,7 @@ def test_every_table_and_figure_exists(factorial_report):
                  "distributions", "sensitivity", "effect_vs_parameters", "modulation"):
         assert name in out["figures"], name
         assert_png(out["figures"][name])
-    assert (outdir / "figures" / "spearman.png").exists()
+    assert_png(outdir / "figures" / "spearman.png")
 
 
 def test_tables_content(factorial_report):
@@ -192,7 +212,8 @@ def test_report_of_a_real_engine_file(tmp_path):
     # The e_rotor recomputation is limited by the trajectory decimation; `quadmc rerun` keeps
     # every integrator step, and then Python's trapezoid must equal the engine's metric.
     if not any(line.split()[:1] == ["rerun"] for line in probe.stdout.splitlines()):
-        return
+        pytest.skip(f"`{binary}` has no `rerun` subcommand: the e_rotor and velocity checks "
+                    "were not made")
     rerun = tmp_path / "rerun.h5"
     r = subprocess.run([binary, "rerun", str(h5), "--sample", "0", "-o", str(rerun)],
                        capture_output=True, text=True, timeout=600)
@@ -223,7 +244,8 @@ def test_html_renders_in_headless_chromium(factorial_report, tmp_path):
            "--no-first-run", "--disable-background-networking", "--disable-component-update",
            "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}", f"--screenshot={shot}",
            "--window-size=1200,2000", f"file://{outdir / 'report.html'}"]
-    subprocess.run(cmd, capture_output=True, timeout=180)
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert r.returncode == 0, f"chromium exited {r.returncode}: {r.stderr[-2000:]}"
     assert shot.exists() and shot.stat().st_size > 0, "chromium wrote no screenshot"
     img = mpimg.imread(str(shot))[..., :3]
     assert img.shape[0] >= 1000 and img.shape[1] >= 1000
@@ -246,7 +268,9 @@ def test_html_fits_a_1400_px_window(factorial_report, tmp_path):
            "--disable-background-networking", "--disable-component-update", "--disable-sync",
            f"--user-data-dir={tmp_path / 'profile'}", "--window-size=1400,1000", "--dump-dom",
            f"file://{probe}"]
-    dom = subprocess.run(cmd, capture_output=True, text=True, timeout=180).stdout
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=180)
+    assert r.returncode == 0, f"chromium exited {r.returncode}: {r.stderr[-2000:]}"
+    dom = r.stdout
     import re
     m = re.search(r"<title>W(\d+)H(\d+)</title>", dom)
     assert m, "chromium did not run the probe"

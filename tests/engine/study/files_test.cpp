@@ -7,6 +7,7 @@
 #include <fstream>
 #include <set>
 
+#include "quadmc/config/json.hpp"
 #include "quadmc/study/study.hpp"
 
 namespace quadmc::study {
@@ -44,9 +45,70 @@ TEST(StudyFiles, EveryShippedStudyIsValidAndRoundTrips) {
     const Study r = parse_study(json::parse(s.canonical.dump()));
     EXPECT_EQ(r.canonical.dump(), s.canonical.dump());
     EXPECT_EQ(r.run_count(), s.run_count());
-    // First and last samples give physically valid configs.
-    EXPECT_NO_THROW((void)config_for_sample(s, 0));
-    EXPECT_NO_THROW((void)config_for_sample(s, s.sample_count() - 1));
+  }
+}
+
+// How many values a grid parameter of the file takes (a list, or {start, stop, count}).
+std::uint64_t grid_size(const json& grid) {
+  return grid.is_array() ? grid.size() : grid["count"].get<std::uint64_t>();
+}
+
+// What the file says each study is: its sample count (the design's rows times every grid's
+// values), its variants, and a value in every sample's config at each parameter's pointer that
+// lies in the parameter's distribution.
+TEST(StudyFiles, EveryShippedStudyIsWhatItsFileSays) {
+  for (const auto& f : json_files(kRoot / "studies")) {
+    SCOPED_TRACE(f.string());
+    const json j = json::parse(std::ifstream(f));
+    const Study s = load_study(f);
+    std::uint64_t grid_points = 1, dispersed = 0;
+    for (const auto& p : j["parameters"])
+      if (p.contains("grid"))
+        grid_points *= grid_size(p["grid"]);
+      else
+        ++dispersed;
+    const auto& sampling = j["sampling"];
+    const std::uint64_t rows = sampling["samples"].get<std::uint64_t>() *
+                               (sampling["design"] == "saltelli" ? dispersed + 2 : 1);
+    EXPECT_EQ(s.sample_count(), rows * grid_points);
+    const json& factors = j["factors"];
+    const std::size_t variants =
+        factors.contains("full_factorial") ? std::size_t{1} << factors["full_factorial"].size()
+        : factors.contains("one_at_a_time") ? factors["one_at_a_time"].size() + 1
+                                            : factors["variants"].size();
+    EXPECT_EQ(s.variants.size(), variants);
+    EXPECT_EQ(s.run_count(), s.sample_count() * variants);
+    ASSERT_EQ(s.parameters.size(), j["parameters"].size());
+    for (std::uint64_t k = 0; k < s.sample_count(); ++k) {
+      const auto values = sample_values(s, k);
+      const json cfg = config::to_json(config_for_sample(s, k));
+      for (std::size_t i = 0; i < s.parameters.size(); ++i) {
+        const json& p = j["parameters"][i];
+        const json& at = cfg.at(json::json_pointer(p["pointer"].get<std::string>()));
+        const double v = values[i];
+        if (p.contains("choice")) {  // the value's index; the config holds the chosen value
+          const json& options = p["choice"].is_array() ? p["choice"] : p["choice"]["values"];
+          ASSERT_LT(v, static_cast<double>(options.size()));
+          EXPECT_EQ(at, options[static_cast<std::size_t>(v)]) << p["name"] << " sample " << k;
+          continue;
+        }
+        EXPECT_EQ(at.get<double>(), v) << p["name"] << " sample " << k;
+        if (p.contains("grid") && p["grid"].is_array()) {
+          const auto& g = p["grid"];
+          EXPECT_NE(std::find(g.begin(), g.end(), json(v)), g.end()) << p["name"] << " " << v;
+        } else if (p.contains("grid")) {
+          EXPECT_GE(v, p["grid"]["start"].get<double>());
+          EXPECT_LE(v, p["grid"]["stop"].get<double>());
+        } else {
+          const json& d = p.contains("uniform")  ? p["uniform"]
+                          : p.contains("normal") ? p["normal"]
+                                                 : p["lognormal"];
+          if (d.contains("lower")) EXPECT_GE(v, d["lower"].get<double>()) << p["name"];
+          if (d.contains("upper")) EXPECT_LE(v, d["upper"].get<double>()) << p["name"];
+          if (p.contains("lognormal")) EXPECT_GT(v, 0.0) << p["name"];
+        }
+      }
+    }
   }
 }
 
