@@ -164,6 +164,11 @@ inline constexpr double kHoverAltitude = 0.02;
 inline constexpr double kRk4VsDopri5Position = 1e-5;   // m
 inline constexpr double kRk4VsDopri5RotorSpeed = 0.1;  // rad/s
 
+// A number docs/model.md prints rounded (Table I's e_k to 2 decimals, its decomposition's parts to
+// 2-3 significant digits) lies within half a unit of its last printed digit of the value the test
+// computes; the computation itself is bit-reproducible, so no other margin is needed.
+inline constexpr double kPrintedHalfUnit = 0.5;
+
 // Linear response of the closed loop to a small factor (tests/engine/flight/table1_test.cpp):
 // rotor-speed differences of ~1 % of hover, so the second-order terms are ~1 % of the response.
 // Measured 7.7e-4 (gyro + centripetal); a mis-wired or doubled factor gives 40-100 %.

@@ -44,7 +44,8 @@ TEST(Merge, ShardsGiveTheSingleFileAndRefuseOverlapOrGap) {
             read_trajectories(single, 2)[0].find("t")->data);
 
   // An overlap is refused whichever inputs share the run, the first one too.
-  for (const auto& order : {std::vector<fs::path>{s0, s1, s1b}, std::vector<fs::path>{s1b, s1, s0}}) {
+  for (const auto& order :
+       {std::vector<fs::path>{s0, s1, s1b}, std::vector<fs::path>{s1b, s1, s0}}) {
     try {
       merge_results(order, scratch("bad1.h5"));
       ADD_FAILURE() << "an overlap must be refused";

@@ -104,7 +104,8 @@ Edited edited(const std::string& name, std::int64_t numerics,
   // The metric of largest magnitude: the tolerance's relative part dominates its absolute one.
   std::size_t best = 0;
   for (std::size_t m = 0; m < r.metrics.size(); ++m)
-    if (std::isfinite(r.metrics[m][0]) && std::fabs(r.metrics[m][0]) > std::fabs(r.metrics[best][0]))
+    if (std::isfinite(r.metrics[m][0]) &&
+        std::fabs(r.metrics[m][0]) > std::fabs(r.metrics[best][0]))
       best = m;
   Edited e{scratch(name), r.metric_specs[best].name, r.metrics[best][0]};
   r.metrics[best][0] = value(e.flown);

@@ -4,8 +4,6 @@
 
 #include <set>
 
-#include "quadmc/runner/progress.hpp"
-
 namespace quadmc::runner {
 namespace {
 
@@ -28,15 +26,6 @@ TEST(Shard, ShardsPartitionTheSamples) {
     }
   ASSERT_EQ(all.size(), n);
   for (std::uint64_t s = 0; s < n; ++s) EXPECT_EQ(all.count(s), 1u);
-}
-
-TEST(Progress, ModesAndDurations) {
-  EXPECT_EQ(parse_progress_mode("auto"), ProgressMode::automatic);
-  EXPECT_EQ(parse_progress_mode("none"), ProgressMode::none);
-  EXPECT_THROW(parse_progress_mode("fancy"), std::invalid_argument);
-  EXPECT_EQ(Progress::format_duration(65), "1:05");
-  EXPECT_EQ(Progress::format_duration(3725), "1:02:05");
-  EXPECT_EQ(Progress::format_duration(-1), "--:--");
 }
 
 }  // namespace

@@ -73,7 +73,7 @@ TEST(StudyFiles, EveryShippedStudyIsWhatItsFileSays) {
     EXPECT_EQ(s.sample_count(), rows * grid_points);
     const json& factors = j["factors"];
     const std::size_t variants =
-        factors.contains("full_factorial") ? std::size_t{1} << factors["full_factorial"].size()
+        factors.contains("full_factorial")  ? std::size_t{1} << factors["full_factorial"].size()
         : factors.contains("one_at_a_time") ? factors["one_at_a_time"].size() + 1
                                             : factors["variants"].size();
     EXPECT_EQ(s.variants.size(), variants);
