@@ -171,8 +171,9 @@ inline constexpr double kPrintedHalfUnit = 0.5;
 
 // Linear response of the closed loop to a small factor (tests/engine/flight/table1_test.cpp):
 // rotor-speed differences of ~1 % of hover, so the second-order terms are ~1 % of the response.
-// Measured 7.7e-4 (gyro + centripetal); a mis-wired or doubled factor gives 40-100 %.
-inline constexpr double kLinearResponse = 0.1;
+// Measured 7.7e-4 (gyro + centripetal), so 4e-3 is a margin of 5; a mis-wired or doubled factor
+// gives 40-100 %.
+inline constexpr double kLinearResponse = 4e-3;
 
 // model::pow (quadmc/model/pow.hpp) against long double powl (~1e-19 relative, so exact at this
 // scale): its 128-entry tables hold correctly rounded values, the log is carried to ~2^-66 and
@@ -215,6 +216,21 @@ inline constexpr double kQuantileInverse = 1e-13;
 // (-ffp-contract=off, no -march=native), but another libm may round sin/cos/pow by an ulp; the
 // stable closed loop keeps that near round-off over 25000 steps, so 1e-9 relative.
 inline constexpr double kGoldenRelative = 1e-9;
+
+// The trapezoid rule's error ratio between steps h and 2h on a quadratic integrand (metrics_test):
+// exactly 4 but for the round-off of two small differences of O(1e4) integrals: measured
+// MEASURED_RATIO; MARGIN_RATIO.
+inline constexpr double kTrapezoidErrorRatio = 1e-6;
+// wrap_angle of x = +-(2 pi - 0.1): the rounding of 2 pi - 0.1 and of its remainder by 2 pi, a few
+// ulps of 2 pi (8.9e-16 each): measured MEASURED_WRAP.
+inline constexpr double kWrapAngle = 1e-15;
+// A metric in degrees from acos or atan2 of exact O(1) inputs (max_tilt_deg 60, yaw_drift_deg
+// -90): the library's half ulp of the radians times 180/pi: measured MEASURED_DEG.
+inline constexpr double kMetricInDegrees = 1e-9;
+// RMS altitude and position error over the hover window of a calm, steady hover (metrics_test):
+// the placed poles leave round-off only once take-off has decayed; measured 1.9e-4 m for both,
+// so 1e-3 is 5 times that, far below the 0.29 m of the climb the window excludes.
+inline constexpr double kSteadyHoverRms = 1e-3;
 
 }  // namespace tolerance
 }  // namespace quadmc::test

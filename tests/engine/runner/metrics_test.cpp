@@ -136,12 +136,13 @@ TEST(Metrics, DifferenceIntegralIsTrapezoidWithSecondOrderError) {
     return v[e_rotor1] - exact;
   };
   const double e1 = error_for(100), e2 = error_for(200);
-  EXPECT_NEAR(e1 / e2, 4.0, 1e-6);
+  EXPECT_NEAR(e1 / e2, 4.0, quadmc::test::tol(tol::kTrapezoidErrorRatio));
 }
 
 TEST(Metrics, YawDifferenceIsWrapped) {
-  EXPECT_NEAR(wrap_angle(2 * std::numbers::pi - 0.1), -0.1, 1e-15);
-  EXPECT_NEAR(wrap_angle(-2 * std::numbers::pi + 0.1), 0.1, 1e-15);
+  const double t = quadmc::test::tol(tol::kWrapAngle);
+  EXPECT_NEAR(wrap_angle(2 * std::numbers::pi - 0.1), -0.1, t);
+  EXPECT_NEAR(wrap_angle(-2 * std::numbers::pi + 0.1), 0.1, t);
   EXPECT_NEAR(wrap_angle(0.3), 0.3, 0.0);
 }
 
@@ -194,9 +195,10 @@ TEST(Metrics, PhasesSplitAtTheManoeuvreStart) {
   EXPECT_NEAR(v[rms_velocity_error], 2.0, t);  // |vd - v| = 2 throughout the manoeuvre
   EXPECT_NEAR(v[rms_altitude_error_hover], 0.5, t);
   // Desired position at the end: (0, 1, 0) + 5 s * (1, 0, 0); actual (5, 4, 4): error 5.
-  EXPECT_NEAR(v[final_position_error], 5.0, 1e-9);
-  EXPECT_NEAR(v[max_tilt_deg], 60.0, 1e-9);  // acos(cos45 cos45)
-  EXPECT_NEAR(v[yaw_drift_deg], -90.0, 1e-9);
+  const double deg = quadmc::test::tol(tol::kMetricInDegrees);
+  EXPECT_NEAR(v[final_position_error], 5.0, 5.0 * t);
+  EXPECT_NEAR(v[max_tilt_deg], 60.0, deg);  // acos(cos45 cos45)
+  EXPECT_NEAR(v[yaw_drift_deg], -90.0, deg);
 }
 
 TEST(Metrics, FailuresMakeDifferencesNaNAndRecordTheTime) {
@@ -349,7 +351,7 @@ TEST(MetricWindows, TheWindowStartAppliesToEveryAccumulatedMetric) {
   EXPECT_NEAR(w[e_rotor1], 4.0 * 2.0, 100 * t);
   EXPECT_NEAR(v[int_rotor_speed_sq], 4.0 * 1.5, 100 * t);
   EXPECT_EQ(v[max_tilt_deg], 0.0);
-  EXPECT_NEAR(w[max_tilt_deg], 60.0, 1e-9);
+  EXPECT_NEAR(w[max_tilt_deg], 60.0, quadmc::test::tol(tol::kMetricInDegrees));
   EXPECT_EQ(v[saturation_fraction], 0.0);
   EXPECT_GT(w[saturation_fraction], 0.2);
   EXPECT_EQ(v[command_chatter], 0.0);
@@ -384,8 +386,8 @@ TEST(MetricWindows, DefaultWindowsMeasureTheSteadyPhasesOfThePapersFlight) {
                        command_chatter, final_position_error})
     EXPECT_EQ(v[m], w[m]) << metric_specs()[m].name;
   EXPECT_GT(w[rms_altitude_error_hover], 0.25);                   // the climb from 0 to 1 m: 0.294
-  EXPECT_LT(v[rms_altitude_error_hover], 1e-3);                   // steady hover: 1.9e-4
-  EXPECT_LT(v[rms_position_error_hover], 1e-3);                   // calm: no drift, 1.9e-4
+  EXPECT_LT(v[rms_altitude_error_hover], tol::kSteadyHoverRms);   // steady hover
+  EXPECT_LT(v[rms_position_error_hover], tol::kSteadyHoverRms);   // calm: no drift
   EXPECT_GT(w[rms_velocity_error], 3.0 * v[rms_velocity_error]);  // the step: 0.174 vs 0.023
 }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/tolerance.hpp"
+
 #include <cmath>
 
 #include "quadmc/model/motor.hpp"
@@ -35,7 +37,8 @@ bool mentions(const std::vector<Issue>& issues, const std::string& pointer,
 // maximum thrust, no warning.
 TEST(Flyable, ThePapersVehicleHoversWithMargin) {
   const FlightConfig cfg;
-  EXPECT_NEAR(hover_rotor_speed(cfg), std::sqrt(9.81 / (4 * 53.81e-6)), 1e-9);
+  const double hover = std::sqrt(9.81 / (4 * 53.81e-6));
+  EXPECT_NEAR(hover_rotor_speed(cfg), hover, test::tol(test::tolerance::kRoundOff) * hover);
   EXPECT_EQ(max_rotor_speed(cfg), model::steady_state_speed(cfg.motor, cfg.vehicle, 12.0));
   std::vector<Issue> errors, warnings;
   check_flyable(cfg, errors, warnings);
@@ -100,6 +103,20 @@ TEST(Flyable, AManoeuvreAfterTheEndAndANonRigidInertiaAreWarnings) {
                                  {"vehicle", {{"inertia", {{"Izz", 0.2}}}}}}}});
   EXPECT_TRUE(mentions(s.warnings, "/base/scenario/maneuver_start", "only hover"));
   EXPECT_TRUE(mentions(s.warnings, "/base/vehicle/inertia/Izz", "rigid body"));
+  // Each moment against the sum of the two others: 0.25 < 0.1 + 0.3 is a rigid body (twice
+  // Ixx, 0.2, would not be the bound), 0.45 > 0.1 + 0.3 is not.
+  const auto inertia_warnings = [](double Ixx, double Iyy, double Izz) {
+    return parse_study(
+               {{"name", "i"},
+                {"base", {{"vehicle", {{"inertia", {{"Ixx", Ixx}, {"Iyy", Iyy}, {"Izz", Izz}}}}}}}})
+        .warnings;
+  };
+  EXPECT_TRUE(inertia_warnings(0.1, 0.3, 0.25).empty())
+      << format_issues(inertia_warnings(0.1, 0.3, 0.25));
+  const auto w = inertia_warnings(0.1, 0.3, 0.45);
+  ASSERT_EQ(w.size(), 1u) << format_issues(w);
+  EXPECT_EQ(w[0].pointer, "/base/vehicle/inertia/Izz");
+  EXPECT_NE(w[0].message.find("> Ixx + Iyy = 0.4"), std::string::npos) << w[0].message;
 }
 
 // Metric windows (docs/metrics.md, "Windows"): negative times are errors at their pointers, in
