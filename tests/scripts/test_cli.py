@@ -76,7 +76,7 @@ def test_validate_exits_2_naming_each_error_and_0_for_a_valid_study(tmp_path):
 
 
 def test_a_command_line_error_exits_2_and_help_exits_0():
-    r = quadmc("run", SMOKE, "--no-such-option")
+    r = quadmc("run", SMOKE, "-o", "unused.h5", "--no-such-option")
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert "--no-such-option" in r.stderr
     assert quadmc("plan").returncode == 2  # the study argument is required

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -103,9 +104,9 @@ TEST(StudyFiles, EveryShippedStudyIsWhatItsFileSays) {
           const json& d = p.contains("uniform")  ? p["uniform"]
                           : p.contains("normal") ? p["normal"]
                                                  : p["lognormal"];
-          if (d.contains("lower")) EXPECT_GE(v, d["lower"].get<double>()) << p["name"];
-          if (d.contains("upper")) EXPECT_LE(v, d["upper"].get<double>()) << p["name"];
-          if (p.contains("lognormal")) EXPECT_GT(v, 0.0) << p["name"];
+          const double lower = d.value("lower", p.contains("lognormal") ? 0.0 : -HUGE_VAL);
+          EXPECT_GE(v, lower) << p["name"];
+          EXPECT_LE(v, d.value("upper", HUGE_VAL)) << p["name"];
         }
       }
     }
