@@ -219,14 +219,15 @@ inline constexpr double kGoldenRelative = 1e-9;
 
 // The trapezoid rule's error ratio between steps h and 2h on a quadratic integrand (metrics_test):
 // exactly 4 but for the round-off of two small differences of O(1e4) integrals: measured
-// MEASURED_RATIO; MARGIN_RATIO.
-inline constexpr double kTrapezoidErrorRatio = 1e-6;
+// 4.7e-11, so 1e-9 is a margin of 20 (an order other than 2 gives a ratio of 2 or 8).
+inline constexpr double kTrapezoidErrorRatio = 1e-9;
 // wrap_angle of x = +-(2 pi - 0.1): the rounding of 2 pi - 0.1 and of its remainder by 2 pi, a few
-// ulps of 2 pi (8.9e-16 each): measured MEASURED_WRAP.
+// ulps of 2 pi (8.9e-16 each): measured 3.6e-16, so 1e-15 is a margin of 2.8.
 inline constexpr double kWrapAngle = 1e-15;
 // A metric in degrees from acos or atan2 of exact O(1) inputs (max_tilt_deg 60, yaw_drift_deg
-// -90): the library's half ulp of the radians times 180/pi: measured MEASURED_DEG.
-inline constexpr double kMetricInDegrees = 1e-9;
+// -90): the library's half ulp of the radians times 180/pi: measured 7.1e-15 deg, so 1e-13 is a
+// margin of 14.
+inline constexpr double kMetricInDegrees = 1e-13;
 // RMS altitude and position error over the hover window of a calm, steady hover (metrics_test):
 // the placed poles leave round-off only once take-off has decayed; measured 1.9e-4 m for both,
 // so 1e-3 is 5 times that, far below the 0.29 m of the climb the window excludes.
