@@ -171,7 +171,7 @@ inline constexpr double kPrintedHalfUnit = 0.5;
 
 // Linear response of the closed loop to a small factor (tests/engine/flight/table1_test.cpp):
 // rotor-speed differences of ~1 % of hover, so the second-order terms are ~1 % of the response.
-// Measured 7.7e-4 (gyro + centripetal), so 4e-3 is a margin of 5; a mis-wired or doubled factor
+// Measured 7.9e-4 (gyro + centripetal), so 4e-3 is a margin of 5; a mis-wired or doubled factor
 // gives 40-100 %.
 inline constexpr double kLinearResponse = 4e-3;
 

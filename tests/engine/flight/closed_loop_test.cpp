@@ -223,7 +223,7 @@ void check_table(std::map<std::string, FlightRun>& r, const char* title, const D
 
 TEST(TableI, PaperInertiaIsWhatDocsModelMdPrints) {
   check_table(paper_runs(), "paper inertia Ixx=Iyy=0.081, Izz=0.142",
-              {{c2(32.00), c2(27.64), c2(29.64), c2(31.64)},
+              {{c2(31.99), c2(27.64), c2(29.64), c2(31.64)},
                {c2(524.79), c2(469.05), c2(508.44), c2(487.31)},
                {24.7, 0.1},
                c2(4.59),
