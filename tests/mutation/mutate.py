@@ -89,6 +89,8 @@ def run_test(src, build_dir, spec, timeout):
         if kind == "pytest" and (r.returncode == 5 or " deselected" in r.stdout
                                  and " passed" not in r.stdout):
             ok, detail = False, "the selection matches no test"
+        elif kind == "pytest" and ok and " passed" not in r.stdout:
+            ok, detail = False, "every selected test was skipped"  # would let every mutant live
     except subprocess.TimeoutExpired:
         ok, detail = False, "timeout"
     return ok, detail, time.time() - t0
@@ -128,6 +130,7 @@ def main(argv=None):
     ap.add_argument("--timeout", type=float, default=600.0, help="seconds per test command")
     ap.add_argument("--table", help="also write the kill table (markdown) to this file")
     args = ap.parse_args(argv)
+    args.scratch = os.path.abspath(args.scratch)  # tests run from the copy: paths must be absolute
 
     mutants = json.load(open(CATALOGUE))["mutants"]
     if args.only:
