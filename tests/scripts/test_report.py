@@ -28,14 +28,17 @@ def read_csv(path):
 # What a figure must show, measured on the factorial fixture's twelve figures: each is at least
 # 487 x 396 px; 8.5-55 % of its pixels differ from the background (the corner's colour) and
 # 0.70-47 % are saturated colours (max - min channel > 40: plotted data; axes, text and grid are
-# grey, and empty axes have none). The bounds keep a factor 2 or more below the smallest.
+# grey, and empty axes have none: 6 % ink, 0 coloured). The bounds keep a factor 2 or more below
+# the smallest (on smoke.json's engine file: ink 5.1 %, coloured 0.0029); ink guards against a
+# blank image, the coloured fraction against empty axes.
 MIN_FIGURE_PX = (400, 300)
-MIN_INK = 0.04
+MIN_INK = 0.025
 MIN_COLOURED = 0.002
 
 
-def assert_png(path):
-    """Decode the figure and check its size and that it shows plotted data."""
+def assert_png(path, coloured_data=True):
+    """Decode the figure and check its size, its ink and (unless the figure may be all grey, as the
+    effect bars are when no interval excludes 0) that it shows coloured plotted data."""
     from PIL import Image
     with open(path, "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n", path
@@ -47,7 +50,7 @@ def assert_png(path):
     ink = float(np.mean(np.any(rgb != rgb[0, 0], axis=-1)))
     coloured = float(np.mean(rgb.max(axis=-1) - rgb.min(axis=-1) > 40))
     assert MIN_INK <= ink <= 0.95, (path, ink)
-    assert coloured >= MIN_COLOURED, (path, coloured, "no plotted data")
+    assert not coloured_data or coloured >= MIN_COLOURED, (path, coloured, "no plotted data")
 
 
 @pytest.fixture(scope="module")
@@ -201,8 +204,10 @@ def test_report_of_a_real_engine_file(tmp_path):
     assert out.returncode == 0, out.stderr
     for name in ("report.html", "summary.md", "effects.csv", "variance_shares.csv"):
         assert (tmp_path / "rep" / name).stat().st_size > 0, name
+    # smoke.json's two samples give no effect interval that excludes 0: grey bars only (measured
+    # there: coloured fractions 0.0081, 0.0098, 0 and 0.0029; ink 5.1-16 %).
     for name in ("fig4_gusts.png", "fig5_profile.png", "effects.png", "distributions.png"):
-        assert_png(tmp_path / "rep" / "figures" / name)
+        assert_png(tmp_path / "rep" / "figures" / name, coloured_data=name != "effects.png")
     # Independent checks of the engine by the report's own Python, on the real file:
     from quadmc_report import analysis
     from quadmc_report import io as rio
