@@ -1,5 +1,6 @@
-// Progress listeners: told every update and the finish, whatever the drawing mode (the Python
-// module's progress callback and Ctrl-C check ride on them).
+// progress.cpp: the --progress modes, how durations are printed, and the listeners told every
+// update and the finish whatever the drawing mode (the Python module's progress callback and
+// Ctrl-C check ride on them).
 #include "quadmc/runner/progress.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,15 @@
 
 namespace quadmc::runner {
 namespace {
+
+TEST(Progress, ModesAndDurations) {
+  EXPECT_EQ(parse_progress_mode("auto"), ProgressMode::automatic);
+  EXPECT_EQ(parse_progress_mode("none"), ProgressMode::none);
+  EXPECT_THROW(parse_progress_mode("fancy"), std::invalid_argument);
+  EXPECT_EQ(Progress::format_duration(65), "1:05");
+  EXPECT_EQ(Progress::format_duration(3725), "1:02:05");
+  EXPECT_EQ(Progress::format_duration(-1), "--:--");
+}
 
 TEST(Progress, ListenerHearsEveryUpdateAndTheFinishEvenWhenSilent) {
   std::ostringstream out;
