@@ -17,17 +17,14 @@ class InstructionSet : public ::testing::TestWithParam<Simd> {};
 
 TEST_P(InstructionSet, IsRunHereOrRefusedAndSkipped) {
   const Simd level = GetParam();
-  const Simd before = simd_level();
   if (!simd_supported(level)) {
     // A level the CPU cannot run is refused, never silently flown on another kernel.
-    EXPECT_THROW(set_simd_level(level), std::invalid_argument);
+    EXPECT_THROW(choose_simd(simd_name(level)), std::invalid_argument);
     GTEST_SKIP() << "this CPU lacks " << simd_name(level) << ": kernel_" << simd_name(level)
                  << ".cpp is built but not run by the lockstep tests here";
   }
-  set_simd_level(level);
-  EXPECT_EQ(simd_level(), level);
+  EXPECT_EQ(choose_simd(simd_name(level)), level);
   EXPECT_EQ(simd_lanes(level), level == Simd::sse2 ? 2 : level == Simd::avx2 ? 4 : 8);
-  set_simd_level(before);
 }
 
 INSTANTIATE_TEST_SUITE_P(Lockstep, InstructionSet,
