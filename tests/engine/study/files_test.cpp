@@ -69,8 +69,11 @@ TEST(StudyFiles, EveryShippedStudyIsWhatItsFileSays) {
       else
         ++dispersed;
     const auto& sampling = j["sampling"];
-    const std::uint64_t rows = sampling["samples"].get<std::uint64_t>() *
-                               (sampling["design"] == "saltelli" ? dispersed + 2 : 1);
+    // Saltelli: N (k + 2) rows; Morris: r trajectories of k + 1 points.
+    const std::uint64_t rows =
+        sampling["samples"].get<std::uint64_t>() * (sampling["design"] == "saltelli" ? dispersed + 2
+                                                    : sampling["design"] == "morris" ? dispersed + 1
+                                                                                     : 1);
     EXPECT_EQ(s.sample_count(), rows * grid_points);
     const json& factors = j["factors"];
     const std::size_t variants =
