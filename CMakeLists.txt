@@ -42,7 +42,7 @@ find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 # single-machine engine. Off by default in the sanitizer build: Open MPI keeps allocations past
 # MPI_Finalize (it ships /usr/share/openmpi/openmpi-valgrind.supp for them), which LeakSanitizer
 # (scripts/test: detect_leaks=1) would report as failures of every mpirun test; the release
-# build runs the MPI tests, and this session could not try the sanitizer build.
+# build runs the MPI tests.
 find_package(MPI COMPONENTS CXX)
 set(quadmc_mpi_default ${MPI_CXX_FOUND})
 if(QUADMC_SANITIZE)

@@ -253,7 +253,7 @@ def analyse(res: "rio.Results", n_boot: int = st.DEFAULT_BOOTSTRAP, seed: int = 
             thresholds: Sequence["probability.Threshold"] = ()) -> Analysis:
     notes: List[str] = []
     # Inert parameters are not analysed: their values cannot explain any difference between runs,
-    # so a correlation or a sensitivity index of one is noise at best (issue 13 item 2).
+    # so a correlation or a sensitivity index of one is noise at best.
     inert = rinert.check(res)
     all_params = {n: res.param_pointers.get(n, "") for n in res.params}
     full_res = res

@@ -1,4 +1,4 @@
-"""Parameters that cannot change any variant's flight (issue 13 item 2, docs/report.md "Inert
+"""Parameters that cannot change any variant's flight (docs/report.md "Inert
 parameters"): the engine's own verdict, never a rule of ours.
 
 The verdict comes from the validation warnings of the study as run:

@@ -1,4 +1,4 @@
-// libFuzzer target for the study parser and validator (issue 15, "keep it proven"): any bytes are
+// libFuzzer target for the study parser and validator: any bytes are
 // read as a study file. The only acceptable outcomes are a Study or a ValidationError (which
 // names the JSON pointer); any other exception, a crash, a hang or a sanitizer report is a bug.
 // A study that parses is also expanded: the sample count, and the patched configuration of its

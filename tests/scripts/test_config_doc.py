@@ -1,4 +1,4 @@
-"""The configuration reference (issue 13 item 1): every field of the configuration structs
+"""The configuration reference: every field of the configuration structs
 (engine/src/config/fields.hpp, as `quadmc validate --canonical` writes them) has a description
 and the engine's default in schemas/study.schema.json, and docs/config.md is the rendering of
 the schema by scripts/config_reference."""

@@ -189,12 +189,12 @@ def test_report_of_a_real_engine_file(tmp_path):
     if not os.access(binary, os.X_OK):
         pytest.skip(f"engine binary {binary} not built (set QUADMC_BIN or run scripts/test)")
     if not os.path.exists(study):
-        pytest.skip("studies/smoke.json absent (written with the study format, issue 4)")
+        pytest.skip("studies/smoke.json absent")
     # CLI11 answers `quadmc run --help` with the top-level help when `run` does not exist, so
     # look for the subcommand in the list instead.
     probe = subprocess.run([binary, "--help"], capture_output=True, text=True, timeout=60)
     if not any(line.split()[:1] == ["run"] for line in probe.stdout.splitlines()):
-        pytest.skip(f"`{binary}` has no `run` subcommand in this build (issue 5)")
+        pytest.skip(f"`{binary}` has no `run` subcommand in this build")
     h5 = tmp_path / "smoke.h5"
     r = subprocess.run([binary, "run", study, "-o", str(h5), "--progress", "none"],
                        capture_output=True, text=True, timeout=600)

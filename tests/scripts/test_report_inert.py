@@ -1,4 +1,4 @@
-"""The report leaves out the parameters no variant's flight depends on (issue 13 item 2) and
+"""The report leaves out the parameters no variant's flight depends on and
 says so: the verdict comes from the file's study_warnings, else from `quadmc validate
 --warnings-json` on the stored study, else the report says it could not check."""
 

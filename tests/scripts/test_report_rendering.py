@@ -1,4 +1,4 @@
-"""What a reader of the report sees (issue 16): every embedded figure decodes to a complete PNG
+"""What a reader of the report sees: every embedded figure decodes to a complete PNG
 identical to the file beside the report, a headless Chromium screenshot of the report shows a
 figure, and the Sobol indices carry the right parameter names (labels swapped between
 parameters must fail by far more than the estimator's noise)."""

@@ -39,7 +39,7 @@ def test_threshold_parsing_names_what_is_wrong():
 
 
 def test_estimate_is_never_printed_outside_its_interval():
-    # The case of issue 14: 0.0020745 with [0.002074, 0.002075] printed as +0.00207.
+    # A value near a printed digit's edge: 0.0020745 with [0.002074, 0.002075] printed as +0.00207.
     text = numbers.with_interval(0.0020745, 0.002074, 0.002075, signed=True)
     assert text == "+0.0020745 [0.0020740, 0.0020750]"
     rng = np.random.Generator(np.random.PCG64(3))

@@ -79,7 +79,7 @@ inline constexpr double kDrydenCorrelation = 0.025;
 // exponential (Pade, ~1e-15 relative) and ~200 recursion steps of O(1)..O(wf^2) terms remain;
 // 1e-9 (absolute, in the derivative's units) leaves a margin of ~1e3 over the measured residual.
 inline constexpr double kFilteredDerivative = 1e-9;
-// Acceptance bounds of a controlled flight in turbulence (issue 10, docs/controller.md): the
+// Acceptance bounds of a controlled flight in turbulence (docs/controller.md): the
 // 95th percentile of the per-update rotor-speed command jump, and the airborne time mean of the
 // fraction of motors at a voltage limit. 20 rad/s is three times the ~7 rad/s speed error the
 // 3.5 V hover headroom absorbs (so only rare jumps saturate); 2 % bounds the time without control
@@ -163,7 +163,7 @@ inline constexpr double kHoverEquilibrium = 1e-6;
 // vertical error; measured 0.039 / 0.035 / 0.054 (simplified / C,G / full). 0.08 flags a loop
 // that lags or rings, far below the 1 m/s command amplitude.
 inline constexpr double kTrackingRms = 0.08;
-// Hover at 1 m "within 2 cm by t = 5 s" (issue 3's acceptance bound, m); measured < 1e-4.
+// Hover at 1 m "within 2 cm by t = 5 s" (the hover acceptance bound, m); measured < 1e-4.
 inline constexpr double kHoverAltitude = 0.02;
 // Closed loop, RK4 at 1 ms vs DOPRI5 (rel 1e-10) over 7 s: RK4's error fed back through the
 // controller; steps across a voltage-saturation kink are only first-order accurate, which

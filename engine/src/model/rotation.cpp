@@ -60,9 +60,9 @@ Eigen::Matrix3d rotation_of(const StateVector& x) {
 Eigen::Matrix3d rotation_of(const Eigen::Quaterniond& q) {
   // Eigen's q.normalized().toRotationMatrix() operation by operation, on scalars: |q|^2 in
   // Eigen's order over the coefficients [x, y, z, w], the division by |q| a product with 1 / |q|
-  // (numerics 5, as the lockstep kernel's rotation()). Not through Eigen's packets: their 16-byte
-  // load of a quaternion just stored as two doubles missed store forwarding in the scalar
-  // path's hottest function (perf, session 11).
+  // (as the lockstep kernel's rotation(), so both give the same bits). Not through Eigen's packets:
+  // their 16-byte load of a quaternion just stored as two doubles missed store forwarding in the
+  // scalar path's hottest function (perf annotate).
   const double w0 = q.w(), x0 = q.x(), y0 = q.y(), z0 = q.z();
   const double n2 = (x0 * x0 + z0 * z0) + (y0 * y0 + w0 * w0);
   double w = w0, x = x0, y = y0, z = z0;

@@ -83,7 +83,7 @@ Eigen::Vector3d wind_force_inertial(const Vehicle& v, const Wind& w, const Eigen
                                     const Eigen::Vector3d& vw) {
   const double speed = vw.norm();
   if (speed == 0.0) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d e = vw * (1.0 / speed);  // numerics 5, as the kernel
+  const Eigen::Vector3d e = vw * (1.0 / speed);  // a product with the reciprocal, as the kernel
   // A_q S_e |v|^2 e = A_q S_e |v| v.
   return (w.pressure_coeff * effective_area(v, n, e) * speed) * vw;
 }

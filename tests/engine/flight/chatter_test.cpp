@@ -1,4 +1,4 @@
-// Controlled flight under turbulence (issue 10, docs/controller.md sections 1 and 5): with the
+// Controlled flight under turbulence (docs/controller.md sections 1 and 5): with the
 // default filtered derivative the rotor-speed commands do not chatter and the motors leave their
 // voltage limits after take-off; the paper's raw differences on the same flight (same gusts, same
 // turbulence draws) chatter between the limits. The raw half is what makes this test able to fail.

@@ -1,4 +1,4 @@
-// Table I beyond "e2 > e1" (issue 16): e1's rotor-speed differences are a small perturbation of
+// Table I beyond "e2 > e1": e1's rotor-speed differences are a small perturbation of
 // a stable closed loop (|w^(C,G) - w^(20)| ~ 1 % of the hover speed), so the loop responds to the
 // gyroscopic and the centripetal terms linearly, whatever the controller's gains: their separate
 // responses add up to the response to both. A factor switch wired to the wrong term, applied

@@ -1,4 +1,4 @@
-// Turbulence as a flight sees it (issue 16): the turbulent velocity the flight loop adds to the
+// Turbulence as a flight sees it: the turbulent velocity the flight loop adds to the
 // wind, recorded at every step of a long hover, against the Dryden forms (MIL-F-8785C low
 // altitude, docs/model.md "Turbulence") worked out here from the flight's own altitude and
 // airspeed -- independently of engine/src/model/turbulence.cpp. The unit tests of that file

@@ -1,4 +1,4 @@
-// Crafted and damaged results files (issue 15 items 3 and 9): every dataset's shape is checked,
+// Crafted and damaged results files: every dataset's shape is checked,
 // so a file whose columns disagree gives a message naming the dataset -- never a read past the
 // end, a bare vector::_M_range_check or a crash. And the partial file's checksums and recomputed
 // columns find damage.

@@ -334,7 +334,7 @@ TEST(Cli, RerunOfAFileWithoutMetricWindowsFliesTheWholePhases) {
   EXPECT_FALSE(std::isnan(c.metrics[c.metric_index("e_rotor1")][1]));
 }
 
-// validate's estimate (issue 15 item 5): a 1e-9 s step (5.6e9 steps per 6 s flight) is judged by
+// validate's estimate: a 1e-9 s step (5.6e9 steps per 6 s flight) is judged by
 // a bounded probe instead of flown; it would time out every run and needs terabytes, so validate
 // and run refuse it (exit 2, naming memory and --allow-large) and run creates no file;
 // --allow-large turns the refusal into warnings. A study whose runs all exceed

@@ -1,4 +1,4 @@
-// The results file's fault-injection suite (issue 15): a full disk at every write, SIGKILL at
+// The results file's fault-injection suite: a full disk at every write, SIGKILL at
 // every rename/removal/flush point, flipped bytes in partial files, two writers on one output,
 // and the smaller ways of losing or misreporting results. Each asserts that nothing completed is
 // lost and that no wrong file is ever presented as complete: whenever `quadmc run` exits 0/1 the
@@ -473,7 +473,7 @@ TEST(Durability, APartialHeldByALiveRunIsNotCalledDamaged) {
   EXPECT_TRUE(contains(info, "running")) << info;
 }
 
-// ---- numerics policy (issue 11 item 4) --------------------------------------------------------
+// ---- numerics policy --------------------------------------------------------
 
 // Sets metric energy_J of run `row` to `value` and its sample's checksum to match, as a file
 // written by another numerics version would hold it (not damage).

@@ -1,4 +1,4 @@
-// What the determinism and resume tests take for granted (issue 16): that "two threads" really
+// What the determinism and resume tests take for granted: that "two threads" really
 // runs two workers at once (else 1 vs 2 threads compares a run with itself), and that --resume
 // skips exactly the samples already on disk and flies only the others (else resume re-flies
 // everything and still ends with the right file).

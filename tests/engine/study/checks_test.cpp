@@ -158,7 +158,7 @@ TEST(Flyable, MetricWindowsAreCheckedAtTheirPointers) {
   EXPECT_TRUE(mentions(late.warnings, "/base/metrics/window_start", "end of the flight"));
 }
 
-// A parameter no variant's flight reads is a warning naming why (issue 13 item 2).
+// A parameter no variant's flight reads is a warning naming why.
 TEST(InertParameters, ParametersThatCannotChangeAnyFlightAreNamed) {
   const json params = {
       {{"pointer", "/wind/gusts/1/peak"}, {"uniform", {{"lower", 1.0}, {"upper", 2.0}}}},

@@ -1,5 +1,5 @@
 // Reading a study file: every failure is a ValidationError (file-level pointer "") that says what
-// is wrong and where, never a bare library exception (issue 15 item 9).
+// is wrong and where, never a bare library exception.
 #include <gtest/gtest.h>
 
 #include <filesystem>

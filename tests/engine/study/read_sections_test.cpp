@@ -1,5 +1,5 @@
-// Checked counts, names that are safe as HDF5 link names, and time limits the runner can count
-// (issue 15 items 4 and 8): each rejected up front with the study-file pointer.
+// Checked counts, names that are safe as HDF5 link names, and time limits the runner can count:
+// each rejected up front with the study-file pointer.
 #include <gtest/gtest.h>
 
 #include <string>

@@ -123,7 +123,7 @@ std::vector<config::Issue> variant_issues(const nlohmann::json& j) {
 }
 
 // One at a time around a baseline: wind stays on while gyro and drag are toggled alone; the
-// baseline is the default reference (issue 13 item 5).
+// baseline is the default reference.
 TEST(Variants, OneAtATimeAroundABaselineKeepsTheBaselineOn) {
   std::vector<config::Issue> issues;
   const auto set = read_variants(

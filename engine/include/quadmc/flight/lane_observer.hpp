@@ -1,7 +1,7 @@
 #pragma once
 // Observers a lockstep batch serves all its lanes at once (quadmc/flight/lockstep.hpp): after
 // every step the batch hands them its structure-of-arrays values instead of a StepSample per lane
-// and a virtual call per lane (the runner's metrics: docs/performance.md, "Session 12").
+// and a virtual call per lane (the runner's metrics: docs/performance.md, "Lane observers").
 
 namespace quadmc::flight {
 

@@ -13,7 +13,7 @@ inline constexpr int kSeriesTerms = 40;           // at most; at x = 0.5, 20 are
 inline constexpr double kSeriesTermTiny = 1e-18;  // stop once |(-2x)^k / k!| is below this
 
 // 1 / n for n = 1 .. kSeriesTerms + 2 (entry 0 unused): the series multiplies by them where it
-// would divide by n (numerics 5; a division is several times a product's cost in the lanes).
+// would divide by n (a division is several times a product's cost in the lanes).
 struct SeriesInverses {
   double v[kSeriesTerms + 3];
   constexpr SeriesInverses() : v{} {

@@ -4,7 +4,7 @@
 // One function for every path, as model::pow (pow.hpp): the scalar flight and each lane of the
 // lockstep kernel at every vector width compute the same IEEE operations in the same order (no
 // FMA), so they give the same bits; glibc's exp and expm1, called lane by lane, were 5-8 % of a
-// turbulent study (perf, session 13).
+// turbulent study (perf).
 //
 // Accuracy (tests/engine/model/exp_test.cpp): exp within kExpUlps of the correctly rounded value
 // for |x| <= 704, expm1 within kExpm1Ulps; C99's special values (glibc's exp and expm1 are called

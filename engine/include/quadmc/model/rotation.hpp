@@ -27,8 +27,8 @@ Eigen::Vector3d euler_from_rotation(const Eigen::Matrix3d& R);
 Eigen::Vector3d euler_from_quaternion(const Eigen::Quaterniond& q);
 
 // Body -> inertial rotation of the state's (possibly slightly non-unit) quaternion: Eigen's
-// q.normalized().toRotationMatrix() with the division by |q| a product with 1 / |q| (numerics 5,
-// as the lockstep kernel).
+// q.normalized().toRotationMatrix() with the division by |q| a product with 1 / |q|, as
+// the lockstep kernel computes it.
 Eigen::Matrix3d rotation_of(const StateVector& x);
 Eigen::Matrix3d rotation_of(const Eigen::Quaterniond& q);
 

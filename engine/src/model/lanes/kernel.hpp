@@ -21,7 +21,7 @@ struct Consts {
   double arm_thrust[kMaxLanes];  // thrust_coeff * arm_length
   double drag_torque_coeff[kMaxLanes], rotor_inertia[kMaxLanes];
   double inertia[3][kMaxLanes];  // Ixx, Iyy, Izz
-  // Reciprocals, multiplied where the model divides (numerics 5): 1 / mass, 1 / rotor_inertia,
+  // Reciprocals, multiplied where the model divides: 1 / mass, 1 / rotor_inertia,
   // 1 / Ixx, 1 / Iyy, 1 / Izz.
   double inv_mass[kMaxLanes], inv_rotor_inertia[kMaxLanes], inv_inertia[3][kMaxLanes];
   double drag[3][kMaxLanes];  // A_x, A_y, A_z

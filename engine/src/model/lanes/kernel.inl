@@ -15,7 +15,7 @@
 //   quaternion segment [w, x, y, z]: (w^2 + y^2) + (x^2 + z^2); Quaterniond::normalized() over the
 //   coefficients [x, y, z, w]: (x^2 + z^2) + (y^2 + w^2). Where the model divides by a
 //   configuration constant, |q|, |v_w| or the step's quaternion norm, both paths multiply by the
-//   reciprocal (numerics 5); the constants' reciprocals are worked out once (Consts).
+//   reciprocal; the constants' reciprocals are worked out once (Consts).
 // No FMA (-ffp-contract=off everywhere, and no -mfma), elementwise + - * / and sqrt are IEEE
 // correctly rounded on every width. The transcendental functions here, the wind profile's and the
 // Dryden scales' pow, the Euler angles' atan2 and the Dryden filter's exp and expm1, are

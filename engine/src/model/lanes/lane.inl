@@ -2,7 +2,7 @@
 // so every operation below is one vector instruction per chunk, whatever the vectoriser would
 // have made of a loop over an array. With plain arrays it left the motors' selects scalar (their
 // divisions moved under per-lane branches), and at SSE2 every mask built from `?:`: step<4> at
-// AVX2 took 1.8x the instructions it takes now (docs/performance.md, session 9). Elementwise
+// AVX2 took 1.8x the instructions it takes now (docs/performance.md, "The lane type"). Elementwise
 // + - * / and the compares are IEEE operations per element, as in the scalar code. Chunks, not
 // one vector of B lanes: GCC lowers compares and selects wider than a register lane by lane.
 #if defined(__AVX512F__)
