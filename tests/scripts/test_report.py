@@ -36,9 +36,10 @@ MIN_INK = 0.025
 MIN_COLOURED = 0.002
 
 
-def assert_png(path, coloured_data=True):
-    """Decode the figure and check its size, its ink and (unless the figure may be all grey, as the
-    effect bars are when no interval excludes 0) that it shows coloured plotted data."""
+def assert_png(path, coloured_data=True, min_px=MIN_FIGURE_PX):
+    """Decode the figure and check its size (at least `min_px`, width and height), its ink and
+    (unless the figure may be all grey, as the effect bars are when no interval excludes 0) that
+    it shows coloured plotted data."""
     from PIL import Image
     with open(path, "rb") as f:
         assert f.read(8) == b"\x89PNG\r\n\x1a\n", path
@@ -46,7 +47,7 @@ def assert_png(path, coloured_data=True):
         im.load()  # decodes every row: a truncated file raises here
         rgb = np.asarray(im.convert("RGB")).astype(int)
     height, width = rgb.shape[:2]
-    assert width >= MIN_FIGURE_PX[0] and height >= MIN_FIGURE_PX[1], (path, width, height)
+    assert width >= min_px[0] and height >= min_px[1], (path, width, height)
     ink = float(np.mean(np.any(rgb != rgb[0, 0], axis=-1)))
     coloured = float(np.mean(rgb.max(axis=-1) - rgb.min(axis=-1) > 40))
     assert MIN_INK <= ink <= 0.95, (path, ink)
@@ -308,7 +309,8 @@ def test_effect_bars_plot_an_interval_that_misses_the_mean(tmp_path):
                        np.nextafter(mean, 20), np.nextafter(np.nextafter(mean, 20), 20), 0.0,
                        float("nan"), 8, "rad^2/s")
     a = SimpleNamespace(effects=[row], settings={"level": 0.95})
-    assert_png(figures.effects(a, str(tmp_path)))
+    # One bar: the figure's height grows with its rows, 180 px for one (measured).
+    assert_png(figures.effects(a, str(tmp_path)), min_px=(MIN_FIGURE_PX[0], 150))
 
 
 def test_saltelli_design_repeated_over_grid_points(tmp_path):
