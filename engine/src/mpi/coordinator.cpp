@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "../runner/group_commit.hpp"
 #include "quadmc/mpi/wire.hpp"
 #include "quadmc/version.hpp"
 
@@ -98,6 +99,36 @@ void Coordinator::release() {
   }
 }
 
+void Coordinator::fly_own(const runner::SampleFunction& fly, const runner::BatchOptions& options,
+                          OwnBlocks& own) {
+  try {
+    const int threads = runner::resolve_threads(options.threads);
+    runner::BatchOptions lo = options;
+    lo.flush_samples = std::numeric_limits<std::size_t>::max();
+    lo.flush_seconds = std::numeric_limits<double>::infinity();
+    for (;;) {
+      const auto block = claim(threads);
+      if (block.empty()) break;
+      std::vector<io::SampleRows> rows;
+      const auto b = runner::run_batch(
+          block, fly,
+          [&](std::span<const io::SampleRows> done) {
+            rows.insert(rows.end(), done.begin(), done.end());
+          },
+          lo, nullptr);
+      {
+        std::lock_guard lock(own.mutex);
+        for (auto& r : rows) own.rows.push_back(std::move(r));
+      }
+      if (b.interrupted) break;
+    }
+  } catch (...) {
+    own.error = std::current_exception();
+    stopping_ = true;
+  }
+  own.done = true;
+}
+
 runner::BatchSummary Coordinator::run(std::span<const std::uint64_t> samples,
                                       const runner::SampleFunction& fly, const runner::Sink& sink,
                                       const runner::BatchOptions& options,
@@ -108,101 +139,42 @@ runner::BatchSummary Coordinator::run(std::span<const std::uint64_t> samples,
     next_ = 0;
     interrupt_ = options.interrupt;
   }
-  runner::BatchSummary summary;
-
   // Rank 0 flies blocks too, through the runner's own batch driver, on a thread of its own so
   // this one stays free to answer the workers and write.
-  std::mutex local_mutex;
-  std::vector<io::SampleRows> local_rows;
-  std::atomic<bool> local_done{false};
-  std::exception_ptr local_error;
-  std::thread local([&] {
-    try {
-      const int threads = runner::resolve_threads(options.threads);
-      runner::BatchOptions lo = options;
-      lo.flush_samples = std::numeric_limits<std::size_t>::max();
-      lo.flush_seconds = std::numeric_limits<double>::infinity();
-      for (;;) {
-        const auto block = claim(threads);
-        if (block.empty()) break;
-        std::vector<io::SampleRows> rows;
-        const auto b = runner::run_batch(
-            block, fly,
-            [&](std::span<const io::SampleRows> done) {
-              rows.insert(rows.end(), done.begin(), done.end());
-            },
-            lo, nullptr);
-        {
-          std::lock_guard lock(local_mutex);
-          for (auto& r : rows) local_rows.push_back(std::move(r));
-        }
-        if (b.interrupted) break;
-      }
-    } catch (...) {
-      local_error = std::current_exception();
-      stopping_ = true;
-    }
-    local_done = true;
-  });
+  OwnBlocks own;
+  std::thread local([&] { fly_own(fly, options, own); });
 
   // Group commit: every message waiting is taken (and answered) before one write of all it
   // brought, so when the writer falls behind its batches grow instead of its backlog, and the
   // fixed cost of a write (HDF5 calls per dataset, an fsync) is paid once per batch, not once
   // per --flush-every samples (docs/cluster.md, the writer's ceiling).
-  using Clock = std::chrono::steady_clock;
-  std::vector<io::SampleRows> buffer;
-  auto last_flush = Clock::now();
-  bool unsynced = false;  // the sink took rows since its last empty (sync) call
-  const auto flush_period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(std::min(options.flush_seconds, 1e6)));
-  auto flush = [&] {
-    if (buffer.empty()) {
-      if (unsynced) sink(buffer);  // an empty batch: what was written goes onto the disk
-      unsynced = false;
-    } else {
-      sink(buffer);
-      buffer.clear();
-      unsynced = true;
-    }
-    last_flush = Clock::now();
-  };
-  auto take = [&](std::vector<io::SampleRows>& rows) {
-    for (auto& r : rows) {
-      ++summary.samples_done;
-      for (const auto& run : r.runs) {
-        ++summary.runs_done;
-        if (run.status != 0) ++summary.runs_failed;
-      }
-      buffer.push_back(std::move(r));
-    }
-  };
+  runner::GroupCommit writer(sink, options, progress);
   try {
     for (;;) {
-      const bool local_finished = local_done.load();
+      const bool local_finished = own.done.load();
       bool busy = false;
       Message m;
       // Bounded by time, so that a writer that cannot keep up still writes every flush period.
       while (active_ > 0 && receive(m, false)) {
         std::vector<io::SampleRows> got;
         handle(m, got);
-        take(got);
+        writer.take(got);
         busy = true;
-        if (Clock::now() - last_flush >= flush_period) break;
+        if (writer.due()) break;
       }
       std::vector<io::SampleRows> mine;
       {
-        std::lock_guard lock(local_mutex);
-        mine.swap(local_rows);
+        std::lock_guard lock(own.mutex);
+        mine.swap(own.rows);
       }
       busy = busy || !mine.empty();
-      take(mine);
-      if (buffer.size() >= options.flush_samples || Clock::now() - last_flush >= flush_period)
-        flush();
-      if (progress) progress->update(summary.runs_done, summary.runs_failed);
+      writer.take(mine);
+      if (writer.full() || writer.due()) writer.flush();
+      writer.show_progress();
       if (local_finished && active_ == 0) break;  // nothing can arrive any more
       if (!busy) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    flush();
+    writer.flush();
   } catch (...) {
     stopping_ = true;
     local.join();
@@ -210,11 +182,9 @@ runner::BatchSummary Coordinator::run(std::span<const std::uint64_t> samples,
     throw;
   }
   local.join();
-  if (local_error) std::rethrow_exception(local_error);
+  if (own.error) std::rethrow_exception(own.error);
   if (!error_.empty()) throw std::runtime_error(error_);
-  summary.interrupted = summary.samples_done < samples.size();
-  if (progress) progress->finish(summary.runs_done, summary.runs_failed);
-  return summary;
+  return writer.finish(samples.size());
 }
 
 }  // namespace quadmc::mpi::detail

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <mutex>
 #include <span>
@@ -35,6 +36,16 @@ class Coordinator {
   void answer(int rank);  // sends claim(...) to a worker; an empty one stops it
   void handle(Message& m, std::vector<io::SampleRows>& got);
   void fail(const std::string& why);
+  // Rank 0's own share: blocks claimed and flown on a thread of their own until none is left,
+  // their rows left in `own` for the writing thread.
+  struct OwnBlocks {
+    std::mutex mutex;
+    std::vector<io::SampleRows> rows;  // flown, not yet taken by the writer
+    std::atomic<bool> done{false};
+    std::exception_ptr error;
+  };
+  void fly_own(const runner::SampleFunction& fly, const runner::BatchOptions& options,
+               OwnBlocks& own);
 
   int world_size_;
   int active_;  // workers not yet sent a stop

@@ -4,7 +4,6 @@
 // reference first so the others' difference metrics accumulate on the fly against its track.
 
 #include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -16,27 +15,6 @@
 #include "quadmc/study/study.hpp"
 
 namespace quadmc::runner {
-
-// Keeps t, position, velocity_body, euler, omega_body, rotor_speed, rotor_speed_cmd,
-// motor_current, motor_voltage, wind_inertial, desired_velocity, velocity_inertial every
-// `decimation` steps (step 0 and the last step always).
-class TrajectoryRecorder final : public flight::Observer {
- public:
-  explicit TrajectoryRecorder(int decimation);
-  void on_start(const flight::StepSample& s) override;
-  void on_step(const flight::StepSample& s) override;
-  void on_finish(const flight::Outcome& o) override;
-  io::Trajectory take(const std::string& variant, const Factors& factors);
-
- private:
-  void keep(const flight::StepSample& s);
-  int decimation_;
-  long index_ = 0;
-  bool last_kept_ = false;
-  flight::StepSample last_{};
-  model::StateVector last_state_{};
-  std::vector<io::Signal> signals_;
-};
 
 struct SampleOptions {
   bool keep_trajectories = false;
@@ -55,11 +33,6 @@ struct SampleOptions {
 struct SampleScratch {
   std::vector<ReferenceTrack> references;
 };
-
-// When a flight started at `start` with a wall-time limit of `limit_s` seconds must stop: the
-// clock's maximum (no limit) when the limit does not fit in the clock's range.
-std::chrono::steady_clock::time_point wall_deadline(std::chrono::steady_clock::time_point start,
-                                                    double limit_s);
 
 // Rows of one sample: a run not selected by `options.variants` keeps status kStatusNotRun.
 std::optional<io::SampleRows> fly_sample(const study::Study& s, std::uint64_t sample,
