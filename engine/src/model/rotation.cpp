@@ -84,23 +84,10 @@ Eigen::Matrix3d rotation_of(const Eigen::Quaterniond& q) {
   return R;
 }
 
-Eigen::Vector4d quaternion_derivative(const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
-  // 0.5 q (x) [0, w]: scalar -0.5 qv . w, vector 0.5 (qw w + qv x w).
-  const Eigen::Vector3d qv = q.vec();
-  const Eigen::Vector3d dv = 0.5 * (q.w() * w + qv.cross(w));
-  return {-0.5 * qv.dot(w), dv[0], dv[1], dv[2]};
-}
-
 Eigen::Vector3d euler_rates(const Eigen::Vector3d& e, const Eigen::Vector3d& w) {
   const double cg = std::cos(e[0]), sg = std::sin(e[0]);
   const double a = cg * w[1] - sg * w[2];
   return {w[0] - std::tan(e[1]) * a, sg * w[1] + cg * w[2], a / std::cos(e[1])};
-}
-
-void normalize_attitude(StateVector& x) {
-  auto q = x.segment<4>(idx::attitude);
-  const double n = q.norm();
-  q *= 1.0 / (q[0] < 0.0 ? -n : n);
 }
 
 }  // namespace quadmc::model

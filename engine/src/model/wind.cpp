@@ -72,20 +72,4 @@ Eigen::Vector3d mean_wind(const Wind& w, double t, double y) {
   return MeanWind(w).at(t, y);
 }
 
-double effective_area(const Vehicle& v, const Eigen::Vector3d& n, const Eigen::Vector3d& e) {
-  const double c = std::min(std::abs(n.dot(e)), 1.0);
-  const double r = v.body_radius;
-  return v.fill_base * std::numbers::pi * r * r * c +
-         v.fill_lateral * std::numbers::pi * r * v.body_height * std::sqrt(1.0 - c * c);
-}
-
-Eigen::Vector3d wind_force_inertial(const Vehicle& v, const Wind& w, const Eigen::Vector3d& n,
-                                    const Eigen::Vector3d& vw) {
-  const double speed = vw.norm();
-  if (speed == 0.0) return Eigen::Vector3d::Zero();
-  const Eigen::Vector3d e = vw * (1.0 / speed);  // a product with the reciprocal, as the kernel
-  // A_q S_e |v|^2 e = A_q S_e |v| v.
-  return (w.pressure_coeff * effective_area(v, n, e) * speed) * vw;
-}
-
 }  // namespace quadmc::model

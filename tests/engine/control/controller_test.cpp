@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "quadmc/model/rotors.hpp"
+#include "support/reference_model.hpp"
 #include "support/tolerance.hpp"
 
 namespace quadmc::control {
@@ -56,7 +56,7 @@ TEST(Controller, PositiveXErrorPitchesToAccelerateAlongX) {
   const Gains g = default_gains();
   const Update u = update(g, {}, at(1.0), manoeuvre({0.3, 0.0, 0.0}), 0.0);
   EXPECT_GT(u.channels.dw_x, 0.0);
-  const Eigen::Vector3d M = model::rotor_torque(Vehicle{}, u.rotor_speed_cmd);
+  const Eigen::Vector3d M = reference::rotor_torque(Vehicle{}, u.rotor_speed_cmd);
   EXPECT_LT(M.z(), 0.0);  // Omega_z' < 0 -> theta < 0 -> x_ddot = -g theta > 0
   EXPECT_NEAR(M.x(), 0.0, tol(tl::kRoundOff));
   // Only the second-order yaw coupling of a linear mixer remains: w1^2 + w3^2 grows by 2 dw^2.
@@ -68,7 +68,7 @@ TEST(Controller, PositiveZErrorRollsToAccelerateAlongZ) {
   const Gains g = default_gains();
   const Update u = update(g, {}, at(1.0), manoeuvre({0.0, 0.0, 0.3}), 0.0);
   EXPECT_GT(u.channels.dw_z, 0.0);
-  const Eigen::Vector3d M = model::rotor_torque(Vehicle{}, u.rotor_speed_cmd);
+  const Eigen::Vector3d M = reference::rotor_torque(Vehicle{}, u.rotor_speed_cmd);
   EXPECT_GT(M.x(), 0.0);  // Omega_x' > 0 -> gamma > 0 -> z_ddot = +g gamma > 0
   EXPECT_NEAR(M.z(), 0.0, tol(tl::kRoundOff));
   const double dw = u.channels.dw_z;  // w2^2 + w4^2 grows by 2 dw^2
@@ -80,19 +80,19 @@ TEST(Controller, PositiveYErrorRaisesThrust) {
   const Update up = update(g, {}, at(1.0), manoeuvre({0.0, 0.4, 0.0}), 0.0);
   const Update down = update(g, {}, at(1.0), manoeuvre({0.0, -0.4, 0.0}), 0.0);
   const Vehicle v;
-  EXPECT_GT(model::total_thrust(v, up.rotor_speed_cmd), v.mass * v.gravity);
-  EXPECT_LT(model::total_thrust(v, down.rotor_speed_cmd), v.mass * v.gravity);
+  EXPECT_GT(reference::total_thrust(v, up.rotor_speed_cmd), v.mass * v.gravity);
+  EXPECT_LT(reference::total_thrust(v, down.rotor_speed_cmd), v.mass * v.gravity);
   // Below the desired altitude in hover: climb.
   const Update low = update(g, {}, at(0.5), Reference{}, 0.0);
   EXPECT_GT(low.channels.climb_rate_cmd, 0.0);
-  EXPECT_GT(model::total_thrust(v, low.rotor_speed_cmd), v.mass * v.gravity);
+  EXPECT_GT(reference::total_thrust(v, low.rotor_speed_cmd), v.mass * v.gravity);
 }
 
 TEST(Controller, PositiveYawErrorTurnsTowardsPositiveYaw) {
   const Gains g = default_gains();
   const Update u = update(g, {}, at(1.0), manoeuvre(Eigen::Vector3d::Zero(), 0.1), 0.0);
   EXPECT_GT(u.channels.dw_yaw, 0.0);
-  const Eigen::Vector3d M = model::rotor_torque(Vehicle{}, u.rotor_speed_cmd);
+  const Eigen::Vector3d M = reference::rotor_torque(Vehicle{}, u.rotor_speed_cmd);
   EXPECT_GT(M.y(), 0.0);  // U4 > 0 -> psi_ddot > 0
   EXPECT_NEAR(M.x(), 0.0, tol(tl::kRoundOff));
   EXPECT_NEAR(M.z(), 0.0, tol(tl::kRoundOff));

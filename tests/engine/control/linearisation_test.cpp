@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "quadmc/model/rotors.hpp"
+#include "support/reference_model.hpp"
 #include "support/tolerance.hpp"
 
 namespace quadmc::control {
@@ -33,15 +34,17 @@ TEST(Linearisation, ChannelGainsMatchCentralDifferencesOfTheTorques) {
   const double w = h.hover_speed, eps = 1e-3, g = v.gravity;
   auto diff = [&](auto channel) { return (channel(eps) - channel(-eps)) / (2.0 * eps); };
   // Pitch pair: Omega_z' = U3 / Izz, theta' = Omega_z, Vx' = -g theta -> Vx''' = -g U3'/Izz.
-  const double kx = diff(
-      [&](double d) { return -g * model::rotor_torque(v, mix(w, d, 0, 0)).z() / v.inertia.Izz; });
+  const double kx = diff([&](double d) {
+    return -g * reference::rotor_torque(v, mix(w, d, 0, 0)).z() / v.inertia.Izz;
+  });
   // Roll pair: Omega_x' = U2 / Ixx, gamma' = Omega_x, Vz' = +g gamma.
-  const double kz = diff(
-      [&](double d) { return g * model::rotor_torque(v, mix(w, 0, d, 0)).x() / v.inertia.Ixx; });
+  const double kz = diff([&](double d) {
+    return g * reference::rotor_torque(v, mix(w, 0, d, 0)).x() / v.inertia.Ixx;
+  });
   const double ky =
-      diff([&](double d) { return model::total_thrust(v, mix(w + d, 0, 0, 0)) / v.mass; });
-  const double kyaw =
-      diff([&](double d) { return model::rotor_torque(v, mix(w, 0, 0, d)).y() / v.inertia.Iyy; });
+      diff([&](double d) { return reference::total_thrust(v, mix(w + d, 0, 0, 0)) / v.mass; });
+  const double kyaw = diff(
+      [&](double d) { return reference::rotor_torque(v, mix(w, 0, 0, d)).y() / v.inertia.Iyy; });
   // Central differences of quadratics are exact up to round-off of the O(1) sums.
   EXPECT_NEAR(kx, h.k_x, test::tol(test::tolerance::kQuadraticDifference) * h.k_x);
   EXPECT_NEAR(kz, h.k_z, test::tol(test::tolerance::kQuadraticDifference) * h.k_z);
@@ -52,7 +55,7 @@ TEST(Linearisation, ChannelGainsMatchCentralDifferencesOfTheTorques) {
   EXPECT_GT(h.k_y, 0.0);
   EXPECT_GT(h.k_yaw, 0.0);
   // The other channels do not leak into the pitch torque (the mixer decouples them).
-  EXPECT_NEAR(model::rotor_torque(v, mix(w, 0, 5, 7)).z(), 0.0,
+  EXPECT_NEAR(reference::rotor_torque(v, mix(w, 0, 5, 7)).z(), 0.0,
               test::tol(test::tolerance::kRoundOff));
 }
 

@@ -1,5 +1,6 @@
 // Attitude conventions of MODEL.md section 1: R_t = R_y(psi) R_z(theta) R_x(gamma), eq (2) and (6),
-// quaternion kinematics and the Euler rate map for this order.
+// quaternion kinematics (the right-hand side's, model::derivative) and the Euler rate map for this
+// order.
 #include "quadmc/model/rotation.hpp"
 
 #include <cmath>
@@ -7,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "quadmc/model/dynamics.hpp"
 #include "quadmc/random/stream.hpp"
 #include "support/tolerance.hpp"
 
@@ -20,6 +22,15 @@ Eigen::Vector3d random_euler(random::Stream& rng) {
   const double pi = std::numbers::pi;
   return {pi * (2 * rng.uniform() - 1), 0.99 * pi / 2 * (2 * rng.uniform() - 1),
           pi * (2 * rng.uniform() - 1)};
+}
+
+// The attitude rate of the model's right-hand side at attitude q and body rate w (everything else
+// at rest): q_dot = 0.5 q (x) [0, w] as [qw, qx, qy, qz].
+Eigen::Vector4d quaternion_derivative(const Eigen::Quaterniond& q, const Eigen::Vector3d& w) {
+  StateVector x = initial_state();
+  x.segment<4>(idx::attitude) << q.w(), q.x(), q.y(), q.z();
+  x.segment<3>(idx::omega) = w;
+  return derivative(FlightConfig{}, Factors{}, 0.0, x, Inputs{}).segment<4>(idx::attitude);
 }
 
 // The paper's matrix (2), multiplied out by hand from R_y(psi) R_z(theta) R_x(gamma).
@@ -127,16 +138,6 @@ TEST(Rotation, EulerRateMapOfModelMdMatchesQuaternionKinematics) {
     const double paper_gamma_dot = w[0] + std::tan(e[1]) * a;
     EXPECT_NEAR(paper_gamma_dot - num[0], 2 * std::tan(e[1]) * a, tol(kEulerRateDifference));
   }
-}
-
-TEST(Rotation, NormalizeAttitudeRestoresUnitNormAndPositiveScalar) {
-  StateVector x = initial_state();
-  x.segment<4>(idx::attitude) << -0.9, 0.3, -0.2, 0.1;  // not unit, negative scalar
-  const Eigen::Matrix3d before = rotation_of(x);
-  normalize_attitude(x);
-  EXPECT_NEAR(x.segment<4>(idx::attitude).norm(), 1.0, tol(kRoundOff));
-  EXPECT_GE(x[idx::attitude], 0.0);
-  EXPECT_LT((rotation_of(x) - before).norm(), tol(kRoundOff));
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
-// Rotor forces and torques of MODEL.md section 2, derived from r_k x F_k and the spin directions.
+// Rotor forces and torques of MODEL.md section 2, derived from r_k x F_k and the spin directions:
+// the layout and hover speed of rotors.hpp, the thrust and torques as the reference model
+// (tests/support) states them, which lanes/rhs_test holds the kernel's torques to.
 #include "quadmc/model/rotors.hpp"
 
 #include <cmath>
@@ -6,11 +8,17 @@
 #include <gtest/gtest.h>
 
 #include "quadmc/random/stream.hpp"
+#include "support/reference_model.hpp"
 #include "support/tolerance.hpp"
 
 namespace quadmc::model {
 namespace {
 
+using reference::gyro_torque;
+using reference::net_rotor_speed;
+using reference::rotor_accel_torque;
+using reference::rotor_torque;
+using reference::total_thrust;
 using test::tol;
 using namespace test::tolerance;
 

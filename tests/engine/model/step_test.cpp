@@ -43,6 +43,18 @@ TEST(Step, KeepsTheQuaternionUnitAndMatchesPlainRk4) {
   EXPECT_NEAR(x.segment<4>(idx::attitude).norm(), 1.0, tol(kRoundOff));
 }
 
+TEST(Step, RenormalisesTheQuaternionToUnitNormAndPositiveScalar) {
+  // At rest with the rotors alike nothing turns the body, so only the projection moves q.
+  const FlightConfig c;
+  StateVector x = initial_state();
+  x.segment<4>(idx::attitude) << -0.9, 0.3, -0.2, 0.1;  // not unit, negative scalar
+  const Eigen::Matrix3d before = rotation_of(x);
+  const StateVector y = step(c, Factors{}, 0.0, x, Inputs{}, 1e-3);
+  EXPECT_NEAR(y.segment<4>(idx::attitude).norm(), 1.0, tol(kRoundOff));
+  EXPECT_GE(y[idx::attitude], 0.0);
+  EXPECT_LT((rotation_of(y) - before).norm(), tol(kRoundOff));
+}
+
 TEST(Step, RotorSpeedsNeverGoNegative) {
   // Motors braking hard to a zero command: RK4 may overshoot below 0; step clips at 0.
   FlightConfig c;

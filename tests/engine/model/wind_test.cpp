@@ -1,5 +1,6 @@
 // Systematic wind, MODEL.md section 5: gusts (eq 18), profile (eq 19), direction, effective area
-// and force (eq 10-12 generalised).
+// and force (eq 10-12 generalised). The area and the force are the reference model's
+// (tests/support), which lanes/rhs_test holds the kernel's wind force to.
 #include "quadmc/model/wind.hpp"
 
 #include <algorithm>
@@ -9,11 +10,14 @@
 #include <gtest/gtest.h>
 
 #include "quadmc/model/rotation.hpp"
+#include "support/reference_model.hpp"
 #include "support/tolerance.hpp"
 
 namespace quadmc::model {
 namespace {
 
+using reference::effective_area;
+using reference::wind_force_inertial;
 using test::tol;
 using namespace test::tolerance;
 constexpr double pi = std::numbers::pi;

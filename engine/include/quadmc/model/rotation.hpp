@@ -32,16 +32,8 @@ Eigen::Vector3d euler_from_quaternion(const Eigen::Quaterniond& q);
 Eigen::Matrix3d rotation_of(const StateVector& x);
 Eigen::Matrix3d rotation_of(const Eigen::Quaterniond& q);
 
-// Quaternion kinematics q_dot = 0.5 q (x) [0, Omega] (Omega in body axes), returned as
-// [qw, qx, qy, qz] to match the state layout.
-Eigen::Vector4d quaternion_derivative(const Eigen::Quaterniond& q, const Eigen::Vector3d& omega);
-
 // Euler angle rates for this rotation order (MODEL.md section 1), for cross-checks; singular at
 // theta = +-pi/2, which is why the state uses a quaternion.
 Eigen::Vector3d euler_rates(const Eigen::Vector3d& euler, const Eigen::Vector3d& omega);
-
-// Rescale the state's quaternion to unit norm and pick qw >= 0. Called by model::step after
-// every integrator step (RK4 does not preserve |q| exactly).
-void normalize_attitude(StateVector& x);
 
 }  // namespace quadmc::model

@@ -7,7 +7,8 @@
 // Altitude profile (eq 19): V(t, y) = V_gust(t) (max(y, 0)/y0)^p.
 // Direction e_w = [cos psi_w, 0, -sin psi_w] (horizontal, measured like yaw).
 // Force: F = A_q S_e |v|^2 v/|v| (inertial), with S_e = beta pi r^2 c + alpha pi r h sqrt(1 - c^2),
-// c = |n . v/|v||, n = R_t e_y the rotor axis. The caller rotates it into the body by R_t^T.
+// c = |n . v/|v||, n = R_t e_y the rotor axis, rotated into the body by R_t^T: the kernel's
+// (engine/src/model/lanes/rhs.inl, wind_force()).
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -53,14 +54,5 @@ Eigen::Vector3d wind_direction(const Wind& w);
 
 // Mean wind velocity at time t and altitude y: gust * profile * e_w [m/s], inertial.
 Eigen::Vector3d mean_wind(const Wind& w, double t, double y);
-
-// Effective area S_e for a unit wind direction e and rotor axis n (both inertial) [m^2].
-double effective_area(const Vehicle& v, const Eigen::Vector3d& rotor_axis,
-                      const Eigen::Vector3d& wind_dir);
-
-// Wind force in the inertial frame for total wind velocity v_wind and rotor axis n [N].
-Eigen::Vector3d wind_force_inertial(const Vehicle& v, const Wind& w,
-                                    const Eigen::Vector3d& rotor_axis,
-                                    const Eigen::Vector3d& v_wind);
 
 }  // namespace quadmc::model

@@ -256,7 +256,7 @@ QUADMC_LANE void derivative(const Consts& k, const ConstLanes<B>& c, const Held<
   const Real<B> cv[3] = {Om[1] * mV[2] - Om[2] * mV[1], Om[2] * mV[0] - Om[0] * mV[2],
                          Om[0] * mV[1] - Om[1] * mV[0]};
   for (int i = 0; i < 3; ++i) dx[3 + i] = (F[i] + C * (-cv[i])) * c.inv_mass;
-  // quaternion_derivative of the unnormalised q.
+  // q_dot = 0.5 q (x) [0, Omega] of the unnormalised q.
   const Real<B> qc[3] = {qy * Om[2] - qz * Om[1], qz * Om[0] - qx * Om[2], qx * Om[1] - qy * Om[0]};
   dx[6] = -0.5 * ((qx * Om[0] + qy * Om[1]) + qz * Om[2]);
   for (int i = 0; i < 3; ++i) dx[7 + i] = 0.5 * (qw * Om[i] + qc[i]);
