@@ -49,9 +49,14 @@ if(TARGET test_mpi)
 endif()
 
 # Every test executable and what they drive: `cmake --build <tree> --target quadmc_tests` builds
-# what ctest runs and nothing else (no benchmarks; scripts/test --quick).
+# what ctest and pytest run and nothing else (no benchmarks; scripts/test --quick): the CLI, and
+# the Python module when it is built (tests/scripts/test_python_*.py import it, and compare its
+# git commit with the CLI's).
 add_custom_target(quadmc_tests)
 add_dependencies(quadmc_tests quadmc)
+if(TARGET quadmc_python)
+  add_dependencies(quadmc_tests quadmc_python quadmc_python_files)
+endif()
 foreach(dir ${test_dirs})
   get_filename_component(module ${dir} NAME)
   if(TARGET test_${module})
