@@ -26,10 +26,15 @@ fs::path scratch(const std::string& name) {
   return p;
 }
 
-// studies/smoke.json (2 samples x 4 variants), flown once for every test here.
+// studies/smoke.json (2 samples x 4 variants), flown once per test process. CTest runs each test
+// in a process of its own, several at once: each flies into a file named after its test, never
+// into another test's (a shared file would be locked by whichever test is writing it).
 const fs::path& smoke_file() {
   static const fs::path out = [] {
-    const fs::path p = scratch("smoke.h5");
+    std::string name = "smoke-";
+    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    name += ".h5";
+    const fs::path p = scratch(name);
     RunOptions o;
     o.output = p;
     o.threads = 1;
