@@ -5,9 +5,13 @@ JOBS="${QUADMC_JOBS:-$(nproc)}"
 # Debian's ccache when it is installed (scripts/setup installs it): a cache left by an earlier
 # build on this machine makes unchanged files near free; a fresh machine builds without one.
 # QUADMC_CCACHE=0 turns it off. Paths are made relative to the checkout (CCACHE_BASEDIR), so
-# another clone of the same sources hits the same cache.
+# another clone of the same sources hits the same cache; CCACHE_NOHASHDIR keeps the build
+# directory out of the hash of objects with debug information (the asan and fuzz trees' -g1), which
+# ccache would otherwise hash, so those too hit from another clone (their debug info then names
+# the first clone's directory).
 if [[ "${QUADMC_CCACHE:-1}" == "1" ]] && command -v ccache >/dev/null; then
   export CCACHE_DIR="${CCACHE_DIR:-$HOME/.ccache}" CCACHE_BASEDIR="${CCACHE_BASEDIR:-$QUADMC_ROOT}"
+  export CCACHE_NOHASHDIR="${CCACHE_NOHASHDIR:-true}"
   QUADMC_LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 else
   QUADMC_LAUNCHER=(-UCMAKE_CXX_COMPILER_LAUNCHER -UCMAKE_C_COMPILER_LAUNCHER)
